@@ -104,6 +104,9 @@ pub struct SweepRunArgs {
     pub out: PathBuf,
     #[command(flatten)]
     pub shard: ShardArgs,
+    /// Executor of the members' trials (default: the members' `backend` key, else auto).
+    #[command(flatten)]
+    pub device: DeviceArgs,
     /// Save the in-progress members' state every N trials (0: only when stopped by a signal).
     #[arg(long, default_value_t = 25)]
     pub checkpoint_every: usize,
@@ -157,6 +160,9 @@ pub struct BenchSweepArgs {
     /// Sweep members (each its own learning rate and lambda).
     #[arg(long, default_value_t = 16)]
     pub members: usize,
+    /// Executor of the members' trials (default: auto).
+    #[command(flatten)]
+    pub device: DeviceArgs,
     /// Training trials per member.
     #[arg(long, default_value_t = 3)]
     pub trials: usize,

@@ -7,6 +7,7 @@ use std::io::Write;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
+    quiet_headless_vulkan_device_select();
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Trim(a) => commands::trim::run(a),
@@ -43,5 +44,17 @@ fn main() -> ExitCode {
             eprintln!("error: {e}");
             ExitCode::from(e.exit_code())
         }
+    }
+}
+
+/// On a headless machine (no `XDG_RUNTIME_DIR`, `WAYLAND_DISPLAY` or `DISPLAY`), Mesa's Vulkan
+/// device-select layer tries to reach a Wayland compositor while listing adapters and prints
+/// "error: XDG_RUNTIME_DIR is invalid or not set" although nothing is wrong. With no display
+/// there is no default device for it to choose, so ftma turns the layer off (`NODEVICE_SELECT=1`)
+/// unless the user has set that variable. Runs first, before any thread exists.
+fn quiet_headless_vulkan_device_select() {
+    let unset = |k: &str| std::env::var_os(k).is_none_or(|v| v.is_empty());
+    if unset("XDG_RUNTIME_DIR") && unset("WAYLAND_DISPLAY") && unset("DISPLAY") && std::env::var_os("NODEVICE_SELECT").is_none() {
+        std::env::set_var("NODEVICE_SELECT", "1");
     }
 }

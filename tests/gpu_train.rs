@@ -106,6 +106,50 @@ fn train_backend_gpu_learns_like_the_cpu() {
     assert!(mean < 0.1, "{diffs:?}");
 }
 
+/// `ftma sweep run --backend gpu`: members packed into one GPU batch give the results they
+/// give in batches of two (byte-identical results.csv), with the CPU's schema, and each
+/// member's summary.json names the adapter.
+#[test]
+fn a_gpu_sweep_packs_members_without_changing_their_results() {
+    if gpu_support::context_or_skip("a_gpu_sweep_packs_members_without_changing_their_results").is_none() {
+        return;
+    }
+    let d = tmp("sweep");
+    std::fs::create_dir_all(&d).unwrap();
+    let smoke = common::repo().join("configs/smoke.toml");
+    let spec = d.join("spec.toml");
+    std::fs::write(
+        &spec,
+        format!(
+            "base = {:?}\nmethod = \"grid\"\nrepeats = 2\nseed = 3\n[parameters]\n\"network.learning_rate\" = {{ values = [3e-4, 1e-3, 3e-3] }}\n",
+            smoke.to_str().unwrap()
+        ),
+    )
+    .unwrap();
+    let sweep = |out: &Path, extra: &[&str]| {
+        let o = Command::new(FTMA)
+            .args(["sweep", "run", spec.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"])
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read_to_string(out.join("results.csv")).unwrap()
+    };
+    let a = adapter();
+    let packed = sweep(&d.join("packed"), &["--backend", "gpu", "--adapter", &a]);
+    let pairs = sweep(&d.join("pairs"), &["--backend", "gpu", "--adapter", &a, "--max-batch", "2"]);
+    let cpu = sweep(&d.join("cpu"), &["--backend", "cpu"]);
+    assert_eq!(packed.lines().count(), 7, "6 members and a header");
+    assert_eq!(packed, pairs, "packing changed a GPU member's results");
+    assert_eq!(packed.lines().next(), cpu.lines().next(), "same results.csv columns as the CPU");
+    let backend_col = packed.lines().next().unwrap().split(',').position(|c| c == "backend").unwrap();
+    assert!(packed.lines().skip(1).all(|l| l.split(',').nth(backend_col) == Some("gpu")));
+    let member = std::fs::read_dir(d.join("packed/members")).unwrap().next().unwrap().unwrap().path();
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(member.join("summary.json")).unwrap()).unwrap();
+    assert!(summary["adapter"]["name"].as_str().is_some_and(|n| !n.is_empty()), "summary.json names the adapter");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 /// No Vulkan driver at all (the loader pointed at none): every command runs on the CPU
 /// executor, `auto` says so, and `gpu` is a clear error with exit code 7.
 #[test]

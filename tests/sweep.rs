@@ -317,6 +317,7 @@ fn bad_specs_fail_before_anything_runs_and_name_the_key() {
         ("[parameters]\n\"learning.lambda\" = { value = [0.5] }\n", "learning.lambda"),
         ("repeat = 3\n", "repeat"),
         ("repeats = 0\n", "repeats"),
+        ("[parameters]\n\"learning.algorithm\" = { values = [\"es\"] }\n", "learning.algorithm"),
     ];
     for (i, (body, key)) in cases.iter().enumerate() {
         let s = spec(&d, &format!("bad{i}.toml"), body);
@@ -328,6 +329,13 @@ fn bad_specs_fail_before_anything_runs_and_name_the_key() {
         let (code, _, _) = run(&["sweep", "plan", s.to_str().unwrap()]);
         assert_eq!(code, 3, "case {i}: plan fails the same way");
     }
+    // Members on different backends: one process drives one executor.
+    let s = spec(&d, "backends.toml", "[parameters]\n\"backend\" = { values = [\"cpu\", \"auto\"] }\n");
+    let out = d.join("out-backends");
+    let (code, _, stderr) = run(&["sweep", "run", s.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 3, "{stderr}");
+    assert!(stderr.contains("backend"), "{stderr}");
+    assert!(!out.exists(), "nothing was written before the error");
     let (code, _, stderr) = run(&["sweep", "plan", d.join("missing.toml").to_str().unwrap()]);
     assert_eq!(code, 1, "{stderr}");
     let _ = std::fs::remove_dir_all(&d);

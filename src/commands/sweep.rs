@@ -45,8 +45,20 @@ pub fn run(what: &SweepCommand) -> Result<(String, Status), Error> {
             if !a.quiet {
                 eprintln!("shard {}/{} from {}", sh.index, sh.count, sh.source);
             }
-            let opts =
-                RunOptions { shard: sh, checkpoint_every: a.checkpoint_every, max_batch: a.max_batch.unwrap_or(0), quiet: a.quiet, stop };
+            let backend = crate::backend::from_flags(
+                Some(&backend_of(&plan, a.device.backend.as_deref())?),
+                "auto",
+                a.device.adapter.name.as_deref(),
+                !a.quiet,
+            )?;
+            let opts = RunOptions {
+                shard: sh,
+                checkpoint_every: a.checkpoint_every,
+                max_batch: a.max_batch.unwrap_or(0),
+                quiet: a.quiet,
+                stop,
+                backend,
+            };
             let threads = a.threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| Error::Usage(e.to_string()))?;
             let report = pool.install(|| runner::run(&plan, &a.out, &opts))?;
@@ -74,6 +86,24 @@ pub fn run(what: &SweepCommand) -> Result<(String, Status), Error> {
             let (done, planned, path) = collect::collect(&a.dir, a.out.as_deref())?;
             Ok((format!("{done} of {planned} member(s) complete; wrote {}", path.display()), Status::Done))
         }
+    }
+}
+
+/// The backend a sweep runs on: `--backend`, else the members' `backend` key (which must then
+/// be the same for every member: one process drives one executor).
+fn backend_of(plan: &Plan, flag: Option<&str>) -> Result<String, Error> {
+    if let Some(b) = flag {
+        return Ok(b.to_string());
+    }
+    let named: std::collections::BTreeSet<&str> = plan.members.iter().map(|m| m.cfg.backend.as_str()).collect();
+    match named.len() {
+        0 => Ok("auto".into()),
+        1 => Ok(named.into_iter().next().unwrap_or("auto").to_string()),
+        _ => Err(Error::Config(format!(
+            "{}: members name different backends ({}); one sweep process runs on one: pass --backend",
+            plan.spec_path.display(),
+            named.into_iter().collect::<Vec<_>>().join(", ")
+        ))),
     }
 }
 
@@ -150,32 +180,42 @@ pub fn bench(a: &BenchSweepArgs) -> Result<String, Error> {
     let threads = a.threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| Error::Usage(e.to_string()))?;
     let cpu = super::bench::cpu_name();
+    let backend = crate::backend::from_flags(a.device.backend.as_deref(), "auto", a.device.adapter.name.as_deref(), !a.json)?;
+    let device =
+        backend.adapter().map_or_else(|| format!("CPU executor ({cpu}, {threads} threads)"), |d| format!("{} ({})", d.name, d.driver));
     let (packed, sequential, same, lane_use) = pool.install(|| -> Result<_, Error> {
         let mut setup = Setup::new(base.clone())?;
         // Trains members `idx` in one batch; also returns the decisions flown and the members
         // times each trial's longest flight (the lane-steps a batch that never shrank would fly).
-        let train = |setup: &Setup, idx: &[usize]| -> (Vec<Agent>, Vec<Vec<Vec<TrialMetrics>>>, usize, usize) {
+        type Trained = (Vec<Agent>, Vec<Vec<Vec<TrialMetrics>>>, usize, usize);
+        let train = |setup: &Setup, idx: &[usize], rollout: &mut Option<Box<dyn trainer::Rollout>>| -> Result<Trained, Error> {
             let mut agents: Vec<Agent> = idx.iter().map(|&i| Agent::with_config(i, setup, Arc::new(cfgs[i].clone()))).collect();
             let mut batch = runner::batch_for(setup, idx);
             let mut rows = vec![vec![]; idx.len()];
             let (mut flown, mut lanes) = (0, 0);
             for t in 0..a.trials {
-                let (r, _, _) = trainer::train_trial_timed(setup, &mut agents, &mut batch, t);
+                let (r, _, _) = match rollout.as_mut() {
+                    Some(ro) => trainer::train_trial_with(setup, &mut agents, ro.as_mut(), t)?,
+                    None => trainer::train_trial_timed(setup, &mut agents, &mut batch, t),
+                };
                 flown += r.iter().map(|m| m.steps).sum::<usize>();
                 lanes += r.len() * r.iter().map(|m| m.steps).max().unwrap_or(0);
                 for (k, m) in r.into_iter().enumerate() {
                     rows[k].push(vec![m]);
                 }
             }
-            (agents, rows, flown, lanes)
+            Ok((agents, rows, flown, lanes))
         };
+        let mut rollout = crate::train::run::rollout_of(&backend);
+        let on = backend.name();
         let all: Vec<usize> = (0..a.members).collect();
         // Packed: one batch of every member, then each member's evaluation.
         let t0 = std::time::Instant::now();
-        let (agents, rows_p, flown, lanes) = train(&setup, &all);
+        let (agents, rows_p, flown, lanes) = train(&setup, &all, &mut rollout)?;
         let train_p = t0.elapsed().as_secs_f64();
         for (k, ag) in agents.iter().enumerate() {
-            runner::evaluate_member(&mut setup, &cfgs[k], ag, &rows_p[k], None, 0.0)?;
+            let ro = rollout.as_mut().map(|r| &mut **r as &mut dyn trainer::Rollout);
+            runner::evaluate_member(&mut setup, &cfgs[k], ag, &rows_p[k], None, 0.0, ro, on)?;
         }
         let total_p = t0.elapsed().as_secs_f64();
         // Sequential: each member alone in its own one-instance batch, one after another.
@@ -184,9 +224,10 @@ pub fn bench(a: &BenchSweepArgs) -> Result<String, Error> {
         let mut rows_s = vec![];
         for (i, cfg) in cfgs.iter().enumerate() {
             let ti = std::time::Instant::now();
-            let (ag, r, _, _) = train(&setup, &[i]);
+            let (ag, r, _, _) = train(&setup, &[i], &mut rollout)?;
             train_s += ti.elapsed().as_secs_f64();
-            runner::evaluate_member(&mut setup, cfg, &ag[0], &r[0], None, 0.0)?;
+            let ro = rollout.as_mut().map(|r| &mut **r as &mut dyn trainer::Rollout);
+            runner::evaluate_member(&mut setup, cfg, &ag[0], &r[0], None, 0.0, ro, on)?;
             rows_s.push(r.into_iter().next().unwrap_or_default());
         }
         let total_s = t1.elapsed().as_secs_f64();
@@ -203,7 +244,7 @@ pub fn bench(a: &BenchSweepArgs) -> Result<String, Error> {
     })?;
     if a.json {
         return Ok(serde_json::json!({
-            "aircraft": base.aircraft.name, "cpu": cpu, "threads": threads,
+            "aircraft": base.aircraft.name, "cpu": cpu, "threads": threads, "backend": backend.name(), "device": device,
             "packed": packed, "sequential": sequential, "identical_results": same, "packed_lane_use": lane_use,
             "speedup": packed.members_per_second / sequential.members_per_second,
         })
@@ -217,8 +258,8 @@ pub fn bench(a: &BenchSweepArgs) -> Result<String, Error> {
     };
     Ok([
         format!(
-            "aircraft {}  cpu {}  {} threads; {} members × {} trials of {} s, each its own learning rate and λ",
-            base.aircraft.name, cpu, threads, a.members, a.trials, base.task.trial_seconds
+            "aircraft {}  on {}; {} members × {} trials of {} s, each its own learning rate and λ",
+            base.aircraft.name, device, a.members, a.trials, base.task.trial_seconds
         ),
         "mode         train s    total s  members/s (train)  members/s (+ eval)".into(),
         line(&packed),
@@ -230,8 +271,13 @@ pub fn bench(a: &BenchSweepArgs) -> Result<String, Error> {
             if same { "yes" } else { "NO" }
         ),
         format!(
-            "flight-length fill {:.0}%: decisions flown / (members x each trial's longest flight); the trainer splits a batch per thread and compacts it as flights end, so ended flights cost little",
-            100.0 * lane_use
+            "flight-length fill {:.0}%: decisions flown / (members x each trial's longest flight){}",
+            100.0 * lane_use,
+            if backend.name() == "cpu" {
+                "; the trainer splits a batch per thread and compacts it as flights end, so ended flights cost little"
+            } else {
+                "; one dispatch carries every member of the batch"
+            }
         ),
     ]
     .join("\n"))

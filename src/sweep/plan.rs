@@ -246,9 +246,10 @@ impl Plan {
                         e.to_string().trim_start_matches("config: ")
                     ))
                 })?;
-                if cfg.backend == "gpu" {
-                    return Err(Error::Usage(format!(
-                        "{file}: member {id}: backend gpu: no GPU backend is built into sweeps yet (use cpu or auto)"
+                if cfg.learning.algorithm != "qlambda" {
+                    return Err(Error::Config(format!(
+                        "{file}: member {id}: learning.algorithm = \"{}\": sweeps train with Q(λ) only; train evolution-strategy presets with `ftma train`",
+                        cfg.learning.algorithm
                     )));
                 }
                 members.push(Member { position: members.len(), id, index, point, repeat, seed, overrides: overrides.clone(), cfg });

@@ -10,6 +10,7 @@
 //! their saved state, truncating their metrics to it, so it ends with the results an
 //! uninterrupted run gives.
 
+use crate::backend::Backend;
 use crate::error::Error;
 use crate::fdm::cpu::{Batch, DT};
 use crate::fdm::props::b;
@@ -19,7 +20,7 @@ use crate::train::checkpoint;
 use crate::train::config::TrainConfig;
 use crate::train::eval::write_trajectory;
 use crate::train::metrics::{median, Summary, TrialMetrics, CSV_HEADER};
-use crate::train::run::{evaluate_and_summarise, save_checkpoints};
+use crate::train::run::{evaluate_and_summarise_with, rollout_of, save_checkpoints};
 use crate::train::trainer::{self, Agent, Setup};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -38,12 +39,15 @@ pub struct RunOptions {
     pub quiet: bool,
     /// Set (by a signal handler) to stop after the current trial.
     pub stop: Arc<AtomicBool>,
+    /// The executor of the members' trials (training and evaluation; the baselines always fly
+    /// on the CPU executor). On a GPU, one dispatch carries every member of a batch.
+    pub backend: Backend,
 }
 
 impl RunOptions {
     /// Defaults: all members, state every 25 trials, no batch limit.
     pub fn new(shard: Shard) -> Self {
-        RunOptions { shard, checkpoint_every: 25, max_batch: 0, quiet: true, stop: Arc::new(AtomicBool::new(false)) }
+        RunOptions { shard, checkpoint_every: 25, max_batch: 0, quiet: true, stop: Arc::new(AtomicBool::new(false)), backend: Backend::Cpu }
     }
 }
 
@@ -314,6 +318,7 @@ pub fn batch_for(setup: &Setup, indices: &[usize]) -> Batch {
 /// Evaluates one trained member (its config swapped into `setup` for the call, so the
 /// summary, baselines and checkpoint sidecar are those of a stand-alone run of it) and, with
 /// `dir`, writes its trajectories and checkpoint.
+#[allow(clippy::too_many_arguments, reason = "a member, its context and the executor")]
 pub fn evaluate_member(
     setup: &mut Setup,
     cfg: &TrainConfig,
@@ -321,16 +326,19 @@ pub fn evaluate_member(
     rows: &[Vec<TrialMetrics>],
     dir: Option<&Path>,
     wall_s: f64,
+    rollout: Option<&mut dyn trainer::Rollout>,
+    backend: &str,
 ) -> Result<(Summary, Vec<TrialMetrics>), Error> {
     let saved_cfg = std::mem::replace(&mut setup.cfg, cfg.clone());
     let saved = (setup.reward_scale, setup.terminal_value);
     (setup.reward_scale, setup.terminal_value) = trainer::scales(cfg);
-    let r = evaluate_and_summarise(setup, std::slice::from_ref(agent), dir, rows, wall_s).and_then(|(s, eval_rows)| {
-        if let Some(d) = dir {
-            save_checkpoints(&d.join("checkpoints"), setup, std::slice::from_ref(agent))?;
-        }
-        Ok((s, eval_rows))
-    });
+    let r =
+        evaluate_and_summarise_with(setup, std::slice::from_ref(agent), dir, rows, wall_s, rollout, backend).and_then(|(s, eval_rows)| {
+            if let Some(d) = dir {
+                save_checkpoints(&d.join("checkpoints"), setup, std::slice::from_ref(agent))?;
+            }
+            Ok((s, eval_rows))
+        });
     setup.cfg = saved_cfg;
     (setup.reward_scale, setup.terminal_value) = saved;
     r
@@ -482,11 +490,15 @@ fn run_batch(
     }
     let indices: Vec<usize> = members.iter().map(|m| m.index).collect();
     let mut batch = batch_for(train_setup, &indices);
+    let mut rollout = rollout_of(&opts.backend);
     let dt = train_setup.cfg.frames_per_decision() as f64 * DT as f64;
     let n_actions = train_setup.tableau.len();
     let every = (trials / 10).max(1);
     for trial in first..trials {
-        let (trial_rows, eps, _) = trainer::train_trial_timed(train_setup, &mut agents, &mut batch, trial);
+        let (trial_rows, eps, _) = match rollout.as_mut() {
+            Some(r) => trainer::train_trial_with(train_setup, &mut agents, r.as_mut(), trial)?,
+            None => trainer::train_trial_timed(train_setup, &mut agents, &mut batch, trial),
+        };
         for (k, r) in trial_rows.into_iter().enumerate() {
             writers[k].write(std::slice::from_ref(&r))?;
             rows[k].push(vec![r]);
@@ -529,21 +541,24 @@ fn run_batch(
         by_seed.into_iter().map(|(seed, ks)| (setups.remove(&(group, seed)).expect("setup made for each seed"), ks)).collect();
     // A stop during the evaluations leaves the members not yet evaluated with their trained
     // state saved, so a rerun only evaluates them.
-    let results: Vec<Result<bool, Error>> = work
-        .par_iter_mut()
-        .flat_map_iter(|(setup, ks)| {
-            let mut out = vec![];
-            for &k in ks.iter() {
-                if opts.stop.load(Ordering::SeqCst) {
-                    out.push(save_state(&dirs[k], members[k], &agents[k]).map(|_| false));
-                    continue;
-                }
-                let t1 = std::time::Instant::now();
-                out.push(finish_member(setup, members[k], &agents[k], &rows[k], &dirs[k], train_s, t1).map(|_| true));
+    let evaluate_all = |setup: &mut Setup, ks: &[usize], mut rollout: Option<&mut dyn trainer::Rollout>| {
+        let mut out = vec![];
+        for &k in ks.iter() {
+            if opts.stop.load(Ordering::SeqCst) {
+                out.push(save_state(&dirs[k], members[k], &agents[k]).map(|_| false));
+                continue;
             }
-            out
-        })
-        .collect();
+            let t1 = std::time::Instant::now();
+            let r = rollout.as_mut().map(|r| &mut **r as &mut dyn trainer::Rollout);
+            out.push(finish_member(setup, members[k], &agents[k], &rows[k], &dirs[k], train_s, t1, r, &opts.backend).map(|_| true));
+        }
+        out
+    };
+    // On the CPU the seeds evaluate in parallel; one device evaluates them one after another.
+    let results: Vec<Result<bool, Error>> = match rollout.as_mut() {
+        Some(r) => work.iter_mut().flat_map(|(setup, ks)| evaluate_all(setup, ks, Some(r.as_mut()))).collect(),
+        None => work.par_iter_mut().flat_map_iter(|(setup, ks)| evaluate_all(setup, ks, None)).collect(),
+    };
     for (setup, ks) in work {
         setups.insert((group, members[ks[0]].seed), setup);
     }
@@ -561,6 +576,7 @@ fn run_batch(
 }
 
 /// Evaluates a member and writes its summary and, last, its result.json.
+#[allow(clippy::too_many_arguments, reason = "one member's context, passed once")]
 fn finish_member(
     setup: &mut Setup,
     m: &Member,
@@ -569,11 +585,17 @@ fn finish_member(
     dir: &Path,
     train_s: f64,
     t1: std::time::Instant,
+    rollout: Option<&mut dyn trainer::Rollout>,
+    backend: &Backend,
 ) -> Result<(), Error> {
-    let (mut summary, eval_rows) = evaluate_member(setup, &m.cfg, agent, rows, Some(dir), train_s)?;
+    let (mut summary, eval_rows) = evaluate_member(setup, &m.cfg, agent, rows, Some(dir), train_s, rollout, backend.name())?;
     summary.wall_s = train_s + t1.elapsed().as_secs_f64();
     append_metrics(dir, &eval_rows)?;
-    write_atomic(&dir.join("summary.json"), &serde_json::to_string_pretty(&summary).unwrap_or_default())?;
+    let mut summary_json = serde_json::to_value(&summary).unwrap_or_default();
+    if let (Some(a), Some(obj)) = (backend.adapter(), summary_json.as_object_mut()) {
+        obj.insert("adapter".into(), serde_json::to_value(a).unwrap_or_default());
+    }
+    write_atomic(&dir.join("summary.json"), &serde_json::to_string_pretty(&summary_json).unwrap_or_default())?;
     let result = serde_json::json!({
         "status": "complete",
         "id": m.id,

@@ -182,7 +182,7 @@ pub fn train(cfg: TrainConfig, out: Option<&Path>, quiet: bool) -> Result<Summar
 }
 
 /// The rollout of a backend: None for the CPU executor (the trainer's own `fly`).
-fn rollout_of(backend: &crate::backend::Backend) -> Option<Box<dyn trainer::Rollout>> {
+pub fn rollout_of(backend: &crate::backend::Backend) -> Option<Box<dyn trainer::Rollout>> {
     match backend {
         crate::backend::Backend::Cpu => None,
         #[cfg(feature = "gpu")]

@@ -42,6 +42,8 @@ pub struct Setup {
     pub start_conditions: Vec<[f64; 3]>,
     /// Teacher flights (the proportional controller from perturbed starts) for lessons.
     pub teacher: Vec<Episode>,
+    /// Baseline flights from every start, flown once per pilot and task (see [`baseline`]).
+    pub baseline_flights: std::sync::Mutex<std::collections::HashMap<String, Arc<Vec<Episode>>>>,
 }
 
 /// Trims `model` at one start and returns the instance state.
@@ -100,6 +102,7 @@ impl Setup {
             starts,
             start_conditions,
             teacher: vec![],
+            baseline_flights: Default::default(),
         };
         if setup.cfg.learning.teacher_lessons > 0 {
             setup.teacher = teacher_flights(&setup)?;
@@ -768,12 +771,31 @@ fn evaluation_metrics(setup: &Setup, agents: &[Agent], trial: usize, eps: Vec<Ep
     (rows, eps)
 }
 
-/// Flies a baseline from every start.
+/// Flies a baseline from every start. The flights of a hold-trim or proportional pilot depend
+/// only on the starts, the task, the cost, the tableau and γ (shaping), so they are flown once
+/// per setup and those settings and reused (an evaluation per sweep member asks again and
+/// again); the metrics are recomputed under the setup's current reward scale.
 pub fn baseline(setup: &Setup, pilot: &Pilot, name: &str) -> (Vec<TrialMetrics>, Vec<Episode>) {
-    let s = setup.starts.len();
-    let mut batch = Batch::new(setup.model.clone(), s);
-    let starts: Vec<&[f32]> = setup.starts.iter().map(|v| v.as_slice()).collect();
-    let eps = fly(setup, &mut batch, &starts, pilot, &|_| 0);
+    let c = &setup.cfg;
+    let key = match pilot {
+        Pilot::Noop => Some("noop".to_string()),
+        Pilot::Proportional(g) => Some(format!("p {g:?}")),
+        Pilot::Agents { .. } => None,
+    }
+    .map(|p| format!("{name}|{p}|{:?}|{:?}|{:?}|{}", c.task, c.cost, c.policy, c.learning.gamma));
+    let cached = key.as_ref().and_then(|k| setup.baseline_flights.lock().ok()?.get(k).cloned());
+    let eps: Vec<Episode> = match cached {
+        Some(eps) => eps.as_ref().clone(),
+        None => {
+            let mut batch = Batch::new(setup.model.clone(), setup.starts.len());
+            let starts: Vec<&[f32]> = setup.starts.iter().map(|v| v.as_slice()).collect();
+            let eps = fly(setup, &mut batch, &starts, pilot, &|_| 0);
+            if let (Some(k), Ok(mut m)) = (key, setup.baseline_flights.lock()) {
+                m.insert(k, Arc::new(eps.clone()));
+            }
+            eps
+        }
+    };
     let sc = setup.scales();
     let rows = eps.iter().enumerate().map(|(i, ep)| flight_metrics(setup, &sc, ep, 0, 0, name, i)).collect();
     (rows, eps)
