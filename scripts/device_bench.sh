@@ -41,6 +41,11 @@ prepare() {
 run() {
   local out="${OUT:-out/device}"
   mkdir -p "$out"
+  # One failing step (e.g. a population that exceeds the adapter's buffer limits, which ftma
+  # reports clearly) must not cost the others: keep going, list failures at the end.
+  set +e
+  local failed=()
+  trap 'failed+=("line $LINENO: $BASH_COMMAND")' ERR
   if compgen -G ".gl/*.deb" >/dev/null; then
     for f in .gl/*.deb; do dpkg -x "$f" /; done
     ldconfig
@@ -83,6 +88,8 @@ for k in ["position/h-sl-ft", "velocities/mach", "aero/alpha-deg", "attitude/the
     d = max(abs(float(x[k]) - float(y[k])) for x, y in zip(a, b))
     print(f"max |gpu - cpu| {k}: {d:.3e}")
 EOF
+  trap - ERR
+  if [ ${#failed[@]} -gt 0 ]; then printf 'failed: %s\n' "${failed[@]}" | tee "$out/failed.txt"; fi
 }
 
 case "${1:-}" in

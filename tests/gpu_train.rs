@@ -142,7 +142,14 @@ fn a_gpu_sweep_packs_members_without_changing_their_results() {
     assert_eq!(packed.lines().count(), 7, "6 members and a header");
     assert_eq!(packed, pairs, "packing changed a GPU member's results");
     assert_eq!(packed.lines().next(), cpu.lines().next(), "same results.csv columns as the CPU");
-    let backend_col = packed.lines().next().unwrap().split(',').position(|c| c == "backend").unwrap();
+    // Each member evaluates from its own seed's starts, as on the CPU: the final altitude
+    // errors agree (f32 differences may part a flight or two).
+    let col = |name: &str| packed.lines().next().unwrap().split(',').position(|c| c == name).unwrap();
+    let dh = col("eval_final_abs_dh_ft_median");
+    let value = |l: &str| l.split(',').nth(dh).unwrap().parse::<f64>().unwrap();
+    let agree = packed.lines().skip(1).zip(cpu.lines().skip(1)).filter(|(g, c)| (value(g) - value(c)).abs() < 1.0).count();
+    assert!(agree >= 5, "only {agree} of 6 members end their evaluation as on the CPU:\n{packed}\n{cpu}");
+    let backend_col = col("backend");
     assert!(packed.lines().skip(1).all(|l| l.split(',').nth(backend_col) == Some("gpu")));
     let member = std::fs::read_dir(d.join("packed/members")).unwrap().next().unwrap().unwrap().path();
     let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(member.join("summary.json")).unwrap()).unwrap();

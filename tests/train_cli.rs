@@ -117,6 +117,15 @@ fn smoke_run_writes_everything_and_is_deterministic() {
     let ev: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(ev["eval_flights"], 2);
     assert!(a.join("eval/trajectories/eval_agent001_start1.csv").is_file());
+    // A missing checkpoint, or one without its sidecar, is named (exit 2).
+    let lone = a.join("lone.safetensors");
+    std::fs::copy(a.join("checkpoints/agent001.safetensors"), &lone).unwrap();
+    for (path, names) in [(a.join("checkpoints/agent999.safetensors"), "agent999.safetensors"), (lone, "lone.json")] {
+        let o = Command::new(FTMA).args(["eval", "--checkpoint", path.to_str().unwrap()]).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(names), "{err}");
+    }
 }
 
 #[test]

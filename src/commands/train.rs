@@ -49,14 +49,35 @@ pub fn eval(a: &EvalArgs) -> Result<String, Error> {
 
 /// Runs `ftma eval` on the backend `--backend` names (default auto).
 pub fn eval_with(a: &EvalArgs, device: &crate::cli::DeviceArgs) -> Result<String, Error> {
+    check_checkpoint_files(a)?;
     let backend = crate::backend::from_flags(device.backend.as_deref(), "auto", device.adapter.name.as_deref(), !a.json)?;
     eval_on(a, &backend)
+}
+
+/// The checkpoint and its JSON sidecar exist (checked before a backend is chosen).
+fn check_checkpoint_files(a: &EvalArgs) -> Result<(), Error> {
+    if !a.checkpoint.is_file() {
+        return Err(Error::Usage(format!(
+            "--checkpoint {}: no such file (ftma train writes DIR/checkpoints/agentNNN.safetensors)",
+            a.checkpoint.display()
+        )));
+    }
+    let side_path = a.checkpoint.with_extension("json");
+    if !side_path.is_file() {
+        return Err(Error::Usage(format!(
+            "--checkpoint {}: its sidecar {} (config and agent, written beside it by ftma train) is missing",
+            a.checkpoint.display(),
+            side_path.display()
+        )));
+    }
+    Ok(())
 }
 
 fn eval_on(a: &EvalArgs, backend: &crate::backend::Backend) -> Result<String, Error> {
     if a.trials == 0 {
         return Err(Error::Usage("--trials must be at least 1".into()));
     }
+    check_checkpoint_files(a)?;
     let side_path = a.checkpoint.with_extension("json");
     let side: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&side_path).map_err(|e| Error::io(&side_path, e))?)
         .map_err(|e| Error::Config(format!("{}: {e}", side_path.display())))?;

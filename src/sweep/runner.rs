@@ -13,6 +13,7 @@
 use crate::backend::Backend;
 use crate::error::Error;
 use crate::fdm::cpu::{Batch, DT};
+use crate::fdm::ir::Model;
 use crate::fdm::props::b;
 use crate::sweep::plan::{member_json, Member, Plan};
 use crate::sweep::shard::Shard;
@@ -281,9 +282,19 @@ pub fn groups<'a>(members: impl IntoIterator<Item = &'a Member>) -> Vec<Vec<usiz
 }
 
 /// A setup for members of one group that share a seed (the seed places the perturbed
-/// evaluation starts, as in a stand-alone run of the member's config).
-fn make_setup(cfg: &TrainConfig) -> Result<Setup, Error> {
-    Setup::new(cfg.clone())
+/// evaluation starts, as in a stand-alone run of the member's config). Setups of one
+/// aircraft share its loaded model (`models`, by aircraft name and JSBSim root).
+fn make_setup(cfg: &TrainConfig, models: &mut BTreeMap<(String, Option<String>), Arc<Model>>) -> Result<Setup, Error> {
+    let key = (cfg.aircraft.name.clone(), cfg.aircraft.jsbsim_root.clone());
+    let model = match models.get(&key) {
+        Some(m) => m.clone(),
+        None => {
+            let m = Arc::new(Setup::load_model(cfg)?);
+            models.insert(key, m.clone());
+            m
+        }
+    };
+    Setup::with_model(cfg.clone(), model)
 }
 
 /// Fresh or restored agents for `members`, flown by `setup`.
@@ -414,6 +425,7 @@ pub fn run(plan: &Plan, out: &Path, opts: &RunOptions) -> Result<RunReport, Erro
     }
     let total = batches.len();
     let mut setups: BTreeMap<(usize, u64), Setup> = BTreeMap::new();
+    let mut models = BTreeMap::new();
     let mut slots: Vec<Option<(&Member, Option<State>)>> = pending.into_iter().map(Some).collect();
     for (bi, (g, ks)) in batches.into_iter().enumerate() {
         if opts.stop.load(Ordering::SeqCst) {
@@ -425,7 +437,7 @@ pub fn run(plan: &Plan, out: &Path, opts: &RunOptions) -> Result<RunReport, Erro
         let mut states: Vec<Option<State>> = taken.into_iter().map(|(_, s)| s).collect();
         for m in &members {
             if let std::collections::btree_map::Entry::Vacant(e) = setups.entry((g, m.seed)) {
-                e.insert(make_setup(&m.cfg)?);
+                e.insert(make_setup(&m.cfg, &mut models)?);
             }
         }
         let first = states[0].as_ref().map_or(0, |s| s.trials_done);

@@ -70,8 +70,19 @@ impl Setup {
     /// Loads the aircraft, trims the nominal and perturbed starts, and derives the reward
     /// scale and terminal value.
     pub fn new(cfg: TrainConfig) -> Result<Self, Error> {
+        let model = Arc::new(Self::load_model(&cfg)?);
+        Self::with_model(cfg, model)
+    }
+
+    /// The model `cfg.aircraft` names (name or path, under its JSBSim root).
+    pub fn load_model(cfg: &TrainConfig) -> Result<Model, Error> {
         let root = cfg.aircraft.jsbsim_root.as_ref().map(std::path::PathBuf::from);
-        let model = Arc::new(crate::fdm::jsbsim::load(&cfg.aircraft.name, root.as_deref())?);
+        crate::fdm::jsbsim::load(&cfg.aircraft.name, root.as_deref())
+    }
+
+    /// As [`Setup::new`] with the model already loaded (setups of one aircraft can share it,
+    /// so a GPU rollout keeps its compiled batch across them).
+    pub fn with_model(cfg: TrainConfig, model: Arc<Model>) -> Result<Self, Error> {
         let t = &cfg.task;
         let mut start_conditions = vec![[t.start_altitude_ft, t.start_mach, 0.0]];
         let mut rng = Pcg32::new(cfg.seed, 0x5eed_0e7a);

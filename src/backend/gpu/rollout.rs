@@ -30,6 +30,8 @@ pub struct GpuRollout {
     pub history_budget: usize,
     pub decisions_per_dispatch: usize,
     batch: Option<GpuBatch>,
+    /// The start states now in the batch's STARTS buffer (flattened).
+    starts_written: Vec<f32>,
     /// Decisions per history chunk of the last trial (for reports).
     pub last_chunk_decisions: usize,
 }
@@ -45,6 +47,7 @@ impl GpuRollout {
             history_budget: env_usize("FTMA_GPU_HISTORY_MB", DEFAULT_HISTORY_MB) << 20,
             decisions_per_dispatch: env_usize("FTMA_GPU_DECISIONS_PER_DISPATCH", DEFAULT_DECISIONS_PER_DISPATCH),
             batch: None,
+            starts_written: Vec::new(),
             last_chunk_decisions: 0,
         }
     }
@@ -54,14 +57,19 @@ impl GpuRollout {
         let fits = self.batch.as_ref().is_some_and(|b| b.n == n && b.task == task && Arc::ptr_eq(&b.model, &setup.model));
         if !fits {
             let mut b = GpuBatch::new(self.ctx.clone(), setup.model.clone(), n, task)?;
-            let ns = setup.model.n_slots();
-            b.ensure(bind::STARTS, (setup.starts.len() * ns * 4) as u64)?;
-            let flat: Vec<f32> = setup.starts.iter().flat_map(|s| s.iter().copied()).collect();
-            b.write_words(bind::STARTS, 0, bytemuck::cast_slice(&flat));
             b.prepare(&[Entry::Reset, Entry::Rollout])?;
             self.batch = Some(b);
+            self.starts_written.clear();
         }
-        Ok(self.batch.as_mut().expect("batch was just made"))
+        let b = self.batch.as_mut().expect("batch was just made");
+        // Setups sharing a model may differ in their starts (sweep members of other seeds).
+        let flat: Vec<f32> = setup.starts.iter().flat_map(|s| s.iter().copied()).collect();
+        if flat != self.starts_written {
+            b.ensure(bind::STARTS, (flat.len() * 4) as u64)?;
+            b.write_words(bind::STARTS, 0, bytemuck::cast_slice(&flat));
+            self.starts_written = flat;
+        }
+        Ok(b)
     }
 }
 
