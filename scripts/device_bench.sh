@@ -61,14 +61,14 @@ run() {
   "$ftma" devices | tee "$out/devices.txt"
   for n in $instances; do
     echo "== bench fdm gpu, $n instances"
-    "$ftma" bench fdm --aircraft f16 --instances "$n" --seconds 10 --backend gpu "${adapter[@]}" --json | tee "$out/fdm-gpu-$n.json"
+    "$ftma" bench fdm --aircraft f16 --instances "$n" --seconds 10 --backend gpu "${adapter[@]}" --json 2> >(tee "$out/fdm-gpu-$n.err" >&2) | tee "$out/fdm-gpu-$n.json"
     echo
   done
   echo "== bench fdm cpu, 65536 instances, all cores"
-  "$ftma" bench fdm --aircraft f16 --instances 65536 --seconds 2 --backend cpu --json | tee "$out/fdm-cpu.json"
+  "$ftma" bench fdm --aircraft f16 --instances 65536 --seconds 2 --backend cpu --json 2> >(tee "$out/fdm-cpu.err" >&2) | tee "$out/fdm-cpu.json"
   echo
   echo "== bench train, gpu then cpu rows, agents $agents"
-  "$ftma" bench train --backend gpu "${adapter[@]}" --agents "$agents" --trials 2 --paper-trials 0 --json >"$out/train.json"
+  "$ftma" bench train --backend gpu "${adapter[@]}" --agents "$agents" --trials 2 --paper-trials 0 --json >"$out/train.json" 2> >(tee "$out/train.err" >&2)
   python3 - "$out/train.json" <<'EOF' | tee "$out/train.txt"
 import json, sys
 d = json.load(open(sys.argv[1]))

@@ -235,3 +235,21 @@ fn auto_does_not_pick_a_software_adapter() {
     let b = ftma::backend::select(ftma::backend::BackendChoice::Auto, Some("llvmpipe"), false).unwrap();
     assert_eq!(b.name(), "cpu");
 }
+
+/// A population larger than the adapter's storage-buffer limit is a clear error (exit 7)
+/// naming the flag and the largest that fits, before anything is allocated.
+#[test]
+fn too_many_gpu_instances_is_a_clear_error() {
+    if gpu_support::context_or_skip("too_many_gpu_instances_is_a_clear_error").is_none() {
+        return;
+    }
+    let x31a = common::repo().join("configs/aircraft/x31a/x31a.xml");
+    let o = Command::new(FTMA)
+        .args(["bench", "fdm", "--aircraft", x31a.to_str().unwrap(), "--instances", "4000000000", "--seconds", "0.1"])
+        .args(["--backend", "gpu", "--adapter", &adapter()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(7), "{err}");
+    assert!(err.contains("--instances 4000000000") && err.contains("at most"), "{err}");
+}

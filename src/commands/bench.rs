@@ -99,6 +99,19 @@ pub fn measure_gpu(
 ) -> Result<FdmBench, Error> {
     use crate::backend::gpu::{codegen::TaskSpec, GpuBatch};
     let model = Arc::new(crate::fdm::jsbsim::load(aircraft, root)?);
+    // The whole state is one storage buffer: say so before allocating it here and there.
+    let need = instances as u64 * model.n_slots() as u64 * 4;
+    let max = ctx.limits.max_storage_buffer_binding_size as u64;
+    if need > max {
+        return Err(Error::Gpu(format!(
+            "--instances {instances}: {} needs {} MiB of state ({} slots per instance), more than the adapter's {} MiB per storage buffer: at most {} instances",
+            model.name,
+            need >> 20,
+            model.n_slots(),
+            max >> 20,
+            max / (model.n_slots() as u64 * 4)
+        )));
+    }
     let ic = InitialCondition::new(8000.0, Speed::Mach(0.6));
     let mut one = Batch::new(model.clone(), 1);
     ic::initialize(&mut one, &ic);
