@@ -101,7 +101,7 @@ pub fn measure_gpu(
     let model = Arc::new(crate::fdm::jsbsim::load(aircraft, root)?);
     // The whole state is one storage buffer: say so before allocating it here and there.
     let need = instances as u64 * model.n_slots() as u64 * 4;
-    let max = ctx.limits.max_storage_buffer_binding_size as u64;
+    let max = ctx.limits.max_storage_buffer_binding_size;
     if need > max {
         return Err(Error::Gpu(format!(
             "--instances {instances}: {} needs {} MiB of state ({} slots per instance), more than the adapter's {} MiB per storage buffer: at most {} instances",
