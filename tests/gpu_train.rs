@@ -253,3 +253,43 @@ fn too_many_gpu_instances_is_a_clear_error() {
     assert_eq!(o.status.code(), Some(7), "{err}");
     assert!(err.contains("--instances 4000000000") && err.contains("at most"), "{err}");
 }
+
+/// The evolution-strategy preset flies its imitation rounds and candidates on the GPU when
+/// asked: the same schema, and each generation's centre return as on the CPU.
+#[test]
+fn evolution_strategies_fly_on_the_gpu_like_the_cpu() {
+    if gpu_support::context_or_skip("evolution_strategies_fly_on_the_gpu_like_the_cpu").is_none() {
+        return;
+    }
+    let best = common::repo().join("configs/best-x31a.toml");
+    let run = |backend: &str, out: &Path| {
+        let o = Command::new(FTMA)
+            .args(["train", "--config", best.to_str().unwrap(), "--out", out.to_str().unwrap(), "--json", "--backend", backend])
+            .args(["--adapter", &adapter()])
+            .args(["--set", "trials=2", "--set", "agents=1", "--set", "es.pairs=2", "--set", "es.imitate_rounds=1"])
+            .args(["--set", "eval.perturbed=1"])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let returns: Vec<f64> = std::fs::read_to_string(out.join("metrics.csv"))
+            .unwrap()
+            .lines()
+            .skip(1)
+            .filter(|l| l.contains(",train,"))
+            .map(|l| l.split(',').nth(10).unwrap().parse().unwrap())
+            .collect();
+        (v, returns)
+    };
+    let (cpu, cpu_returns) = run("cpu", &tmp("es-cpu"));
+    let (gpu, gpu_returns) = run("gpu", &tmp("es-gpu"));
+    assert_eq!(gpu["backend"], "gpu");
+    let keys = |v: &serde_json::Value| v.as_object().unwrap().keys().cloned().collect::<Vec<_>>();
+    assert_eq!(keys(&cpu), keys(&gpu), "summary schema");
+    assert_eq!(cpu_returns.len(), 2);
+    assert_eq!(cpu_returns.len(), gpu_returns.len());
+    for (c, g) in cpu_returns.iter().zip(&gpu_returns) {
+        eprintln!("centre return per generation: cpu {c:.6}  gpu {g:.6}");
+        assert!((c - g).abs() < 0.01, "cpu {c} gpu {g}");
+    }
+}

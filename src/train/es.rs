@@ -140,24 +140,31 @@ fn fitness(setup: &Setup, sc: &trainer::Scales, ep: &trainer::Episode, es: &EsCo
 
 /// Starts every search from a network that imitates the proportional controller (DAgger
 /// from the training starts), printing the agreement and captures of each round.
-fn imitate_teacher(setup: &Setup, cfg: &TrainConfig, searches: &mut [Search], pool: &[Vec<f32>], quiet: bool) {
+fn imitate_teacher(
+    setup: &Setup,
+    cfg: &TrainConfig,
+    searches: &mut [Search],
+    pool: &Setup,
+    fleet: &mut Fleet,
+    quiet: bool,
+) -> Result<(), Error> {
     use crate::train::imitate::{self, Fit};
     use rayon::prelude::*;
     let es = &cfg.es;
-    let refs: Vec<&[f32]> = pool.iter().map(|v| v.as_slice()).collect();
-    let teacher = trainer::fly(setup, &mut Batch::new(setup.model.clone(), pool.len()), &refs, &Pilot::Proportional(cfg.baseline), &|_| 0);
+    let refs: Vec<&[f32]> = pool.starts.iter().map(|v| v.as_slice()).collect();
+    let teacher = trainer::fly(setup, &mut Batch::new(setup.model.clone(), refs.len()), &refs, &Pilot::Proportional(cfg.baseline), &|_| 0);
     let base: Vec<imitate::Example> = teacher.iter().flat_map(|ep| imitate::label(setup, ep)).collect();
     let mut data: Vec<Vec<imitate::Example>> = vec![base; searches.len()];
     let settings = Fit { epochs: es.imitate_epochs, learning_rate: es.imitate_learning_rate as f32, temperature: 0.1, minibatch: 64 };
-    let n = pool.len();
-    let mut batch = Batch::new(setup.model.clone(), searches.len() * n);
+    let n = pool.starts.len();
     for round in 0..es.imitate_rounds {
         searches.par_iter_mut().zip(&data).for_each(|(s, d)| {
             imitate::fit(&mut s.agent.net, d, &settings, &mut s.rng);
         });
         let agents: Vec<Agent> = searches.iter().map(|s| s.agent.clone()).collect();
-        let starts: Vec<&[f32]> = (0..agents.len() * n).map(|i| pool[i % n].as_slice()).collect();
-        let flights = trainer::fly(setup, &mut batch, &starts, &Pilot::Agents { agents: &agents, eval: true, trial: 0 }, &|i| i / n);
+        let start_of: Vec<usize> = (0..agents.len() * n).map(|i| i % n).collect();
+        let agent_of: Vec<usize> = (0..agents.len() * n).map(|i| i / n).collect();
+        let flights = fleet.fly_greedy(pool, &agents, &start_of, &agent_of, 0)?;
         let mut agree = Vec::new();
         let mut captured = 0;
         for (i, ep) in flights.iter().enumerate() {
@@ -180,6 +187,34 @@ fn imitate_teacher(setup: &Setup, cfg: &TrainConfig, searches: &mut [Search], po
     for s in searches.iter_mut() {
         s.theta = params(&s.agent.net);
     }
+    Ok(())
+}
+
+/// Where greedy flights fly: the CPU executor, or a backend's rollout (the GPU).
+struct Fleet<'r> {
+    rollout: Option<&'r mut dyn trainer::Rollout>,
+}
+
+impl Fleet<'_> {
+    /// Flies `agents` greedily: flight `i` from `pool.starts[start_of[i]]` by
+    /// `agents[agent_of[i]]`, with `trial` keying the (unused at ε = 0) draws.
+    fn fly_greedy(
+        &mut self,
+        pool: &Setup,
+        agents: &[Agent],
+        start_of: &[usize],
+        agent_of: &[usize],
+        trial: u32,
+    ) -> Result<Vec<trainer::Episode>, Error> {
+        match self.rollout.as_mut() {
+            Some(r) => Ok(r.fly_agents(pool, agents, start_of, agent_of, true, trial)?.0),
+            None => {
+                let refs: Vec<&[f32]> = start_of.iter().map(|&k| pool.starts[k].as_slice()).collect();
+                let mut batch = Batch::new(pool.model.clone(), refs.len());
+                Ok(trainer::fly(pool, &mut batch, &refs, &Pilot::Agents { agents, eval: true, trial }, &|i| agent_of[i]))
+            }
+        }
+    }
 }
 
 /// One seed's search.
@@ -195,12 +230,15 @@ struct Search {
 /// Trains every agent (seed) by evolution strategies for `cfg.trials` generations; returns
 /// the trained agents and a metrics row per agent and generation (the centre weights flown
 /// greedily from the nominal start).
+/// The flights fly on `rollout` when given (the GPU), else on the CPU executor.
 pub fn train(
     setup: &Setup,
     cfg: &TrainConfig,
     quiet: bool,
+    rollout: Option<&mut dyn trainer::Rollout>,
     mut on_generation: impl FnMut(usize, &[TrialMetrics]),
 ) -> Result<(Vec<Agent>, Vec<Vec<TrialMetrics>>), Error> {
+    let mut fleet = Fleet { rollout };
     let es = &cfg.es;
     es.validate()?;
     let n_steps = cfg.steps_per_trial();
@@ -224,12 +262,14 @@ pub fn train(
         let mach = t.start_mach + start_rng.range(-1.0, 1.0) as f64 * cfg.eval.spread_mach;
         pool.push(trainer::trimmed_state(&setup.model, cfg, alt, mach, 0.0)?);
     }
+    // The setup with the training starts in place of the evaluation ones (same model).
+    let mut pool_setup = Setup::with_model(cfg.clone(), setup.model.clone())?;
+    pool_setup.starts = pool;
+    let pool = &pool_setup;
     if es.imitate_rounds > 0 {
-        imitate_teacher(setup, cfg, &mut searches, &pool, quiet);
+        imitate_teacher(setup, cfg, &mut searches, pool, &mut fleet, quiet)?;
     }
     let total = cfg.agents * n_cand * n_starts;
-    let mut batch = Batch::new(setup.model.clone(), total);
-    let mut eval_batch = Batch::new(setup.model.clone(), cfg.agents);
     let started = std::time::Instant::now();
     for gen in 0..cfg.trials {
         // This generation's starts: the nominal one, then random ones from the pool.
@@ -251,9 +291,9 @@ pub fn train(
             }
             noises.push(eps);
         }
-        let refs: Vec<&[f32]> = (0..total).map(|i| pool[starts[i % n_starts]].as_slice()).collect();
-        let episodes =
-            trainer::fly(setup, &mut batch, &refs, &Pilot::Agents { agents: &cands, eval: true, trial: gen as u32 }, &|i| i / n_starts);
+        let start_of: Vec<usize> = (0..total).map(|i| starts[i % n_starts]).collect();
+        let agent_of: Vec<usize> = (0..total).map(|i| i / n_starts).collect();
+        let episodes = fleet.fly_greedy(pool, &cands, &start_of, &agent_of, gen as u32)?;
         for (si, s) in searches.iter_mut().enumerate() {
             let sc = s.agent.scales();
             let fit: Vec<f64> = (0..n_cand)
@@ -292,8 +332,7 @@ pub fn train(
         }
         // The centre weights, flown greedily from the nominal start.
         let agents: Vec<Agent> = searches.iter().map(|s| s.agent.clone()).collect();
-        let refs: Vec<&[f32]> = (0..cfg.agents).map(|_| setup.starts[0].as_slice()).collect();
-        let eps = trainer::fly(setup, &mut eval_batch, &refs, &Pilot::Agents { agents: &agents, eval: true, trial: gen as u32 }, &|i| i);
+        let eps = fleet.fly_greedy(pool, &agents, &vec![0; cfg.agents], &(0..cfg.agents).collect::<Vec<_>>(), gen as u32)?;
         let rows: Vec<TrialMetrics> = agents
             .iter()
             .zip(&eps)

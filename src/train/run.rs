@@ -220,7 +220,8 @@ pub fn train_with(cfg: TrainConfig, out: Option<&Path>, quiet: bool, backend: &c
     };
     if cfg.learning.algorithm == "es" {
         let mut write_error = None;
-        let (trained, all_rows) = crate::train::es::train(&setup, cfg, quiet, |_, rows| {
+        let on = rollout.as_mut().map(|r| &mut **r as &mut dyn trainer::Rollout);
+        let (trained, all_rows) = crate::train::es::train(&setup, cfg, quiet, on, |_, rows| {
             if let (Some(w), Some(o)) = (writer.as_mut(), out) {
                 if let Err(e) = w.write(rows) {
                     write_error.get_or_insert(Error::io(o.join("metrics.jsonl"), e));
