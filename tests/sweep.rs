@@ -317,7 +317,6 @@ fn bad_specs_fail_before_anything_runs_and_name_the_key() {
         ("[parameters]\n\"learning.lambda\" = { value = [0.5] }\n", "learning.lambda"),
         ("repeat = 3\n", "repeat"),
         ("repeats = 0\n", "repeats"),
-        ("[parameters]\n\"learning.algorithm\" = { values = [\"es\"] }\n", "learning.algorithm"),
     ];
     for (i, (body, key)) in cases.iter().enumerate() {
         let s = spec(&d, &format!("bad{i}.toml"), body);
@@ -470,5 +469,40 @@ fn sigterm_saves_state_exits_75_and_the_rerun_continues() {
         .filter(|e| e.path().join("state.safetensors").exists())
         .count();
     assert_eq!(left, 0, "no state is left once complete");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// Evolution-strategy members (the best presets' method) run one by one and end with what a
+/// stand-alone `ftma train` of their config.toml (one agent) gives.
+#[test]
+fn evolution_strategy_members_match_stand_alone_runs() {
+    let d = tmp("es");
+    let best = common::repo().join("configs/best-x31a.toml");
+    let s = d.join("es.toml");
+    std::fs::write(
+        &s,
+        format!(
+            "base = {:?}\nmethod = \"grid\"\nrepeats = 1\nseed = 5\n[parameters]\n\"trials\" = {{ values = [2] }}\n\"es.pairs\" = {{ values = [2] }}\n\"es.imitate_rounds\" = {{ values = [1] }}\n\"eval.perturbed\" = {{ values = [1] }}\n\"es.learning_rate\" = {{ values = [0.005, 0.05] }}\n",
+            best.to_str().unwrap()
+        ),
+    )
+    .unwrap();
+    let out = d.join("out");
+    let (code, _, stderr) = run(&["sweep", "run", s.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet", "--backend", "cpu"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(complete(&out), 2);
+    let mut returns = vec![];
+    for (id, text) in member_files(&out, "result.json") {
+        let result: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let cfg = out.join("members").join(&id).join("config.toml");
+        let (code, stdout, stderr) = run(&["train", "--config", cfg.to_str().unwrap(), "--set", "agents=1", "--backend", "cpu", "--json"]);
+        assert_eq!(code, 0, "{stderr}");
+        let alone: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+        for k in ["eval_return_mean", "eval_final_abs_dh_ft_median", "eval_final_abs_dmach_median", "steps_last50_mean"] {
+            assert_eq!(result["summary"][k], alone[k], "member {id}: {k}");
+        }
+        returns.push(alone["eval_return_mean"].as_f64().unwrap());
+    }
+    assert_ne!(returns[0], returns[1], "the two learning rates should train differently");
     let _ = std::fs::remove_dir_all(&d);
 }

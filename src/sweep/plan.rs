@@ -246,12 +246,6 @@ impl Plan {
                         e.to_string().trim_start_matches("config: ")
                     ))
                 })?;
-                if cfg.learning.algorithm != "qlambda" {
-                    return Err(Error::Config(format!(
-                        "{file}: member {id}: learning.algorithm = \"{}\": sweeps train with Q(λ) only; train evolution-strategy presets with `ftma train`",
-                        cfg.learning.algorithm
-                    )));
-                }
                 members.push(Member { position: members.len(), id, index, point, repeat, seed, overrides: overrides.clone(), cfg });
             }
         }

@@ -262,7 +262,11 @@ fn load_state(dir: &Path, m: &Member, quiet: bool) -> Option<State> {
 /// they take lessons (the batch's setup flies one set).
 pub fn can_share(a: &TrainConfig, b: &TrainConfig) -> bool {
     let teacher = |c: &TrainConfig| (c.learning.teacher_lessons > 0).then_some((c.seed, c.learning.teacher_flights));
-    trainer::compatible(a, b)
+    // An evolution-strategy member is trained alone (its search is its own batch).
+    let qlambda = |c: &TrainConfig| c.learning.algorithm == "qlambda";
+    qlambda(a)
+        && qlambda(b)
+        && trainer::compatible(a, b)
         && a.trials == b.trials
         && (a.cost.shaping_weight == b.cost.shaping_weight)
         && (a.cost.shaping_weight == 0.0 || a.learning.gamma == b.learning.gamma)
@@ -455,10 +459,10 @@ pub fn run(plan: &Plan, out: &Path, opts: &RunOptions) -> Result<RunReport, Erro
         report.batches += 1;
         match outcome {
             BatchOutcome::Done => report.completed += members.len(),
-            BatchOutcome::Stopped { finished } => {
+            BatchOutcome::Stopped { finished, saved } => {
                 report.interrupted = true;
                 report.completed += finished;
-                report.saved += members.len() - finished;
+                report.saved += saved;
                 break;
             }
         }
@@ -469,9 +473,11 @@ pub fn run(plan: &Plan, out: &Path, opts: &RunOptions) -> Result<RunReport, Erro
 
 enum BatchOutcome {
     Done,
-    /// Stopped; `finished` members of the batch completed first.
+    /// Stopped; `finished` members of the batch completed first, `saved` have their state
+    /// saved to continue from.
     Stopped {
         finished: usize,
+        saved: usize,
     },
 }
 
@@ -486,6 +492,9 @@ fn run_batch(
     first: usize,
     trials: usize,
 ) -> Result<BatchOutcome, Error> {
+    if members[0].cfg.learning.algorithm == "es" {
+        return run_es_member(out, members[0], group, setups, opts);
+    }
     let t0 = std::time::Instant::now();
     let dirs: Vec<PathBuf> = members.iter().map(|m| member_dir(out, &m.id)).collect();
     let train_setup = &setups[&(group, members[0].seed)];
@@ -537,7 +546,7 @@ fn run_batch(
                 if !opts.quiet {
                     eprintln!("stopped after trial {}: state of {} member(s) saved; rerun to continue", trial + 1, members.len());
                 }
-                return Ok(BatchOutcome::Stopped { finished: 0 });
+                return Ok(BatchOutcome::Stopped { finished: 0, saved: members.len() });
             }
         }
     }
@@ -582,8 +591,58 @@ fn run_batch(
         if !opts.quiet {
             eprintln!("stopped during evaluation: {} member(s) complete, {} saved trained for a rerun", finished, members.len() - finished);
         }
-        return Ok(BatchOutcome::Stopped { finished });
+        return Ok(BatchOutcome::Stopped { finished, saved: members.len() - finished });
     }
+    Ok(BatchOutcome::Done)
+}
+
+/// An evolution-strategy member (`learning.algorithm = "es"`): one search trained alone by
+/// [`crate::train::es::train`] on the run's backend, then evaluated as any member. Its
+/// generations are not checkpointed: a member stopped (signal) or killed starts again on the
+/// rerun, and ends with the results an uninterrupted run gives.
+fn run_es_member(
+    out: &Path,
+    m: &Member,
+    group: usize,
+    setups: &mut BTreeMap<(usize, u64), Setup>,
+    opts: &RunOptions,
+) -> Result<BatchOutcome, Error> {
+    let t0 = std::time::Instant::now();
+    let dir = member_dir(out, &m.id);
+    std::fs::create_dir_all(dir.join("trajectories")).map_err(|e| Error::io(&dir, e))?;
+    write_atomic(&dir.join("config.toml"), &m.cfg.to_toml())?;
+    write_atomic(&dir.join("member.json"), &serde_json::to_string_pretty(&member_json(m)).unwrap_or_default())?;
+    let mut writer = Metrics::create(&dir, &[], &[])?;
+    let mut cfg = m.cfg.clone();
+    cfg.agents = 1;
+    let setup = setups.get_mut(&(group, m.seed)).expect("setup made for each seed");
+    let mut rollout = rollout_of(&opts.backend);
+    let mut write_error = None;
+    let on = rollout.as_mut().map(|r| &mut **r as &mut dyn trainer::Rollout);
+    let (agents, rows) = crate::train::es::train(setup, &cfg, opts.quiet, on, |_, rows| {
+        if let Err(e) = writer.write(rows) {
+            write_error.get_or_insert(e);
+        }
+        write_error.is_none() && !opts.stop.load(Ordering::SeqCst)
+    })?;
+    if let Some(e) = write_error {
+        return Err(e);
+    }
+    drop(writer);
+    if rows.len() < cfg.trials {
+        if !opts.quiet {
+            eprintln!(
+                "stopped after generation {} of {}: evolution-strategy member {} starts again on the rerun",
+                rows.len(),
+                cfg.trials,
+                m.id
+            );
+        }
+        return Ok(BatchOutcome::Stopped { finished: 0, saved: 0 });
+    }
+    let train_s = t0.elapsed().as_secs_f64();
+    let on = rollout.as_mut().map(|r| &mut **r as &mut dyn trainer::Rollout);
+    finish_member(setup, m, &agents[0], &rows, &dir, train_s, std::time::Instant::now(), on, &opts.backend)?;
     Ok(BatchOutcome::Done)
 }
 

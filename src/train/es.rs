@@ -231,12 +231,14 @@ struct Search {
 /// the trained agents and a metrics row per agent and generation (the centre weights flown
 /// greedily from the nominal start).
 /// The flights fly on `rollout` when given (the GPU), else on the CPU executor.
+/// `on_generation` gets each generation's rows and returns whether to go on: false stops
+/// after that generation (fewer rows than `cfg.trials` come back).
 pub fn train(
     setup: &Setup,
     cfg: &TrainConfig,
     quiet: bool,
     rollout: Option<&mut dyn trainer::Rollout>,
-    mut on_generation: impl FnMut(usize, &[TrialMetrics]),
+    mut on_generation: impl FnMut(usize, &[TrialMetrics]) -> bool,
 ) -> Result<(Vec<Agent>, Vec<Vec<TrialMetrics>>), Error> {
     let mut fleet = Fleet { rollout };
     let es = &cfg.es;
@@ -354,8 +356,11 @@ pub fn train(
                 started.elapsed().as_secs_f64()
             );
         }
-        on_generation(gen, &rows);
+        let go_on = on_generation(gen, &rows);
         rows_all.push(rows);
+        if !go_on {
+            break;
+        }
     }
     Ok((searches.into_iter().map(|s| s.agent).collect(), rows_all))
 }

@@ -227,6 +227,7 @@ pub fn train_with(cfg: TrainConfig, out: Option<&Path>, quiet: bool, backend: &c
                     write_error.get_or_insert(Error::io(o.join("metrics.jsonl"), e));
                 }
             }
+            write_error.is_none()
         })?;
         if let Some(e) = write_error {
             return Err(e);
