@@ -59,6 +59,40 @@ pub enum Command {
     },
     /// Figures (PNG and SVG) of a training run directory or a sweep directory.
     Plot(PlotArgs),
+    /// Training configurations.
+    Config {
+        #[command(subcommand)]
+        what: ConfigCommand,
+    },
+}
+
+/// Where a training configuration comes from: a file (or the embedded default), then
+/// `--set` overrides, in order.
+#[derive(Debug, Clone, Default, Args)]
+pub struct ConfigLayers {
+    /// A TOML config (default: the embedded default, configs/default.toml).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Override a config key, e.g. --set learning.lambda=0.5 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum ConfigCommand {
+    /// Print the resolved training configuration, one dotted key per line with its source
+    /// (default, file or --set) and the default beside changed values; the output is a
+    /// config file `ftma train --config` accepts.
+    Show(ConfigShowArgs),
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct ConfigShowArgs {
+    #[command(flatten)]
+    pub layers: ConfigLayers,
+    /// Print a JSON array of {key, value, source, default}.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Debug, Subcommand)]
@@ -110,6 +144,10 @@ pub struct SweepRunArgs {
     /// Save the in-progress members' state every N trials (0: only when stopped by a signal).
     #[arg(long, default_value_t = 25)]
     pub checkpoint_every: usize,
+    /// Stop as a SIGTERM does (state saved, exit 75) once this much wall time has passed:
+    /// 90s, 45m, 1h30m, 1d12h, or SLURM's MM:SS, HH:MM:SS, D-HH:MM:SS (default: no limit).
+    #[arg(long, value_name = "DURATION")]
+    pub time_budget: Option<String>,
     /// Most members packed into one batch (default: all compatible members).
     #[arg(long)]
     pub max_batch: Option<usize>,
@@ -151,12 +189,8 @@ pub struct PlotArgs {
 
 #[derive(Debug, Clone, Args)]
 pub struct BenchSweepArgs {
-    /// A TOML config (default: the embedded default).
-    #[arg(long)]
-    pub config: Option<PathBuf>,
-    /// Override a config key (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
+    #[command(flatten)]
+    pub layers: ConfigLayers,
     /// Sweep members (each its own learning rate and lambda).
     #[arg(long, default_value_t = 16)]
     pub members: usize,
@@ -176,12 +210,8 @@ pub struct BenchSweepArgs {
 
 #[derive(Debug, Clone, Args)]
 pub struct TrainArgs {
-    /// A TOML config (default: the embedded default, configs/default.toml).
-    #[arg(long)]
-    pub config: Option<PathBuf>,
-    /// Override a config key, e.g. --set learning.lambda=0.5 (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
+    #[command(flatten)]
+    pub layers: ConfigLayers,
     /// Executor: auto, cpu or gpu.
     #[arg(long)]
     pub backend: Option<String>,
@@ -256,12 +286,8 @@ pub enum BenchCommand {
 
 #[derive(Debug, Clone, Args)]
 pub struct BenchTrainArgs {
-    /// A TOML config (default: the embedded default).
-    #[arg(long)]
-    pub config: Option<PathBuf>,
-    /// Override a config key (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
+    #[command(flatten)]
+    pub layers: ConfigLayers,
     /// Population sizes to measure.
     #[arg(long, value_delimiter = ',', default_value = "1,4,16,64,256")]
     pub agents: Vec<usize>,

@@ -1,7 +1,7 @@
 //! The `ftma` binary: parse flags, run the command, map errors to exit codes.
 
 use clap::Parser;
-use ftma::cli::{AircraftCommand, BenchCommand, Cli, Command};
+use ftma::cli::{AircraftCommand, BenchCommand, Cli, Command, ConfigCommand};
 use ftma::commands;
 use std::io::Write;
 use std::process::ExitCode;
@@ -27,6 +27,7 @@ fn main() -> ExitCode {
             other => other.map(|(text, _)| text),
         },
         Command::Plot(a) => commands::plot::run(a),
+        Command::Config { what: ConfigCommand::Show(a) } => commands::config::show(a),
         Command::Aircraft { what: AircraftCommand::Check { aircraft, jsbsim_root } } => {
             commands::check::run(aircraft, jsbsim_root.as_deref())
         }

@@ -457,6 +457,14 @@ fn sigterm_saves_state_exits_75_and_the_rerun_continues() {
         .filter(|e| e.path().join("state.safetensors").exists())
         .count();
     assert!(states >= 1, "the in-progress members' state was saved");
+    let statuses = |dir: &Path| -> Vec<String> {
+        member_files(dir, "meta.json")
+            .iter()
+            .filter(|(_, t)| !t.is_empty())
+            .map(|(_, t)| serde_json::from_str::<serde_json::Value>(t).unwrap()["status"].to_string())
+            .collect()
+    };
+    assert!(statuses(&b).iter().any(|s| s == "\"interrupted\""), "{:?}", statuses(&b));
     let o = sweep_run(&s, &b, &["--json"]).wait_with_output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
@@ -469,6 +477,48 @@ fn sigterm_saves_state_exits_75_and_the_rerun_continues() {
         .filter(|e| e.path().join("state.safetensors").exists())
         .count();
     assert_eq!(left, 0, "no state is left once complete");
+    let done = statuses(&b);
+    assert!(done.len() == 4 && done.iter().all(|s| s == "\"complete\""), "{done:?}");
+    let resumed = member_files(&b, "meta.json")
+        .iter()
+        .filter(|(_, t)| serde_json::from_str::<serde_json::Value>(t).unwrap()["resumed_from_trial"].as_u64().is_some_and(|n| n > 0))
+        .count();
+    assert!(resumed >= 1, "a resumed member records the trial it continued from");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_time_budget_stops_like_sigterm_and_bad_budgets_are_usage_errors() {
+    if common::jsbsim_root_or_skip("a_time_budget_stops_like_sigterm_and_bad_budgets_are_usage_errors").is_none() {
+        return;
+    }
+    let d = tmp("budget");
+    // Far more training than the budget allows (400 trials x 4 members).
+    let base = d.join("base.toml");
+    std::fs::write(&base, std::fs::read_to_string(smoke()).unwrap().replace("trials = 6", "trials = 400")).unwrap();
+    let body = "base = \"base.toml\"\nrepeats = 2\nseed = 11\n[parameters]\n\"learning.lambda\" = { values = [0.5, 0.9] }\n";
+    let s = d.join("budget.toml");
+    std::fs::write(&s, body).unwrap();
+    let out = d.join("out");
+    for bad in ["3600", "5x", "0s"] {
+        let (code, _, stderr) = run(&["sweep", "run", s.to_str().unwrap(), "--out", out.to_str().unwrap(), "--time-budget", bad]);
+        assert_eq!(code, 2, "{bad}: usage error; {stderr}");
+        assert!(stderr.contains("--time-budget") && stderr.contains("forms:"), "the error names the flag and its forms: {stderr}");
+        assert!(!out.exists(), "nothing was written before the error");
+    }
+    let t0 = Instant::now();
+    let o = sweep_run(&s, &out, &["--time-budget", "1s", "--checkpoint-every", "0"]).wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(75), "{stderr}");
+    assert!(stderr.contains("time budget"), "{stderr}");
+    assert!(t0.elapsed() < Duration::from_secs(30), "stopped soon after the budget: {:?}", t0.elapsed());
+    assert_eq!(complete(&out), 0, "the budget ended the run before any member finished");
+    let saved = std::fs::read_dir(out.join("members"))
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.path().join("state.safetensors").exists())
+        .count();
+    assert!(saved >= 1, "in-progress state saved");
     let _ = std::fs::remove_dir_all(&d);
 }
 

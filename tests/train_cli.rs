@@ -1,5 +1,6 @@
 //! `ftma train` and `ftma eval` end to end on configs/smoke.toml: files, schemas, summary
-//! keys, checkpoints that `ftma eval` loads, determinism (golden hash), bad configs.
+//! keys, meta.json, checkpoints that `ftma eval` loads, determinism (golden hash), bad
+//! configs; `ftma config show`.
 
 mod common;
 
@@ -34,6 +35,39 @@ fn metrics_hash(out: &Path) -> u64 {
         h = h.wrapping_mul(0x100_0000_01b3);
     }
     h
+}
+
+/// The seed in a run's resolved config.toml.
+fn summary_seed(run: &Path) -> u64 {
+    let cfg: toml::Table = std::fs::read_to_string(run.join("config.toml")).unwrap().parse().unwrap();
+    cfg["seed"].as_integer().unwrap() as u64
+}
+
+#[test]
+fn config_show_prints_the_resolved_config_with_sources() {
+    let smoke = common::repo().join("configs/smoke.toml");
+    let show = |extra: &[&str]| {
+        let o = Command::new(FTMA).args(["config", "show", "--config", smoke.to_str().unwrap()]).args(extra).output().unwrap();
+        (o.status.code(), String::from_utf8_lossy(&o.stdout).to_string(), String::from_utf8_lossy(&o.stderr).to_string())
+    };
+    let (code, text, err) = show(&["--set", "learning.lambda=0.5"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(text.lines().any(|l| l.starts_with("learning.lambda = 0.5") && l.ends_with("# --set (default 0.7)")), "{text}");
+    assert!(text.lines().any(|l| l.starts_with("trials = 6") && l.contains("smoke.toml")), "{text}");
+    let direct = ftma::train::config::TrainConfig::resolve(
+        Some(("smoke", &std::fs::read_to_string(&smoke).unwrap())),
+        &["learning.lambda=0.5".to_string()],
+    )
+    .unwrap();
+    let again = ftma::train::config::TrainConfig::resolve(Some(("shown", &text)), &[]).unwrap();
+    assert_eq!(again, direct);
+    let (code, json, _) = show(&["--json"]);
+    assert_eq!(code, Some(0));
+    let rows: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert!(rows.as_array().unwrap().iter().any(|r| r["key"] == "agents" && r["default"] == 8), "{json}");
+    let (code, _, err) = show(&["--set", "learning.lamda=0.5"]);
+    assert_eq!(code, Some(3), "{err}");
+    assert!(err.contains("lamda"), "{err}");
 }
 
 #[test]
@@ -81,6 +115,15 @@ fn smoke_run_writes_everything_and_is_deterministic() {
     assert_eq!(csv.lines().count(), 1 + 12 + 4 + 4);
     let traj = std::fs::read_to_string(a.join("trajectories/eval_agent000_start0.csv")).unwrap();
     assert!(traj.starts_with("t,d_long,aoa_deg,theta_deg,q_dps,u_fps,d_thr,mach,h_ft,hdot_fps,d_lat,p_dps,phi_deg,beta_deg,psi_deg,r_dps,d_rp,action,explored,q0,q1,q2,q3,q4,cost"));
+    // Provenance: meta.json ends complete, with the seed, size and executor of the run.
+    let meta: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(a.join("meta.json")).unwrap()).unwrap();
+    assert_eq!(meta["status"], "complete", "{meta}");
+    assert_eq!(meta["backend"], "cpu");
+    assert_eq!(meta["agents"], 2);
+    assert_eq!(meta["trials"], 6);
+    assert_eq!(meta["seed"], summary_seed(&a));
+    assert!(meta["wall_s"].as_f64().is_some_and(|w| w > 0.0), "{meta}");
+    assert!(meta["command"].as_array().is_some_and(|c| c.iter().any(|x| x == "train")), "{meta}");
     // The resolved config can be trained from again.
     let cfg = std::fs::read_to_string(a.join("config.toml")).unwrap();
     assert!(cfg.contains("trials = 6"));

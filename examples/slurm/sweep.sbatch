@@ -12,7 +12,9 @@
 # Preemption and time limits: SLURM sends SIGTERM (here 120 s before the limit, and on
 # preemption); ftma stops after the current trial, saves the in-progress members' state and
 # exits 75. The task requeues itself and the rerun skips finished members and continues the
-# others from their saved state. A second signal ends ftma at once (exit 1).
+# others from their saved state. A second signal ends ftma at once (exit 1). --time-budget
+# (5 minutes under --time here) stops the same way without relying on the signal reaching
+# ftma.
 #SBATCH --job-name=ftma-sweep
 #SBATCH --array=0-7%4
 #SBATCH --cpus-per-task=8
@@ -31,7 +33,7 @@ mkdir -p logs "$OUT"
 
 # Every task writes only its own members' directories; the sweep directory must be on a file
 # system all nodes share. --threads matches the CPUs SLURM gave the task.
-srun "$FTMA" sweep run "$SPEC" --out "$OUT" --threads "${SLURM_CPUS_PER_TASK:-1}" &
+srun "$FTMA" sweep run "$SPEC" --out "$OUT" --threads "${SLURM_CPUS_PER_TASK:-1}" --time-budget "${TIME_BUDGET:-01:55:00}" &
 pid=$!
 # Forward SIGTERM to ftma (bash defers traps while it waits on a foreground command).
 trap 'kill -TERM $pid 2>/dev/null' TERM

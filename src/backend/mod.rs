@@ -30,7 +30,7 @@ impl BackendChoice {
 }
 
 /// An adapter as `ftma devices` lists it.
-#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Eq, serde::Serialize)]
 pub struct AdapterDesc {
     pub name: String,
     /// Graphics API (Vulkan, Metal, Dx12, Gl).
@@ -39,6 +39,10 @@ pub struct AdapterDesc {
     pub device_type: String,
     pub driver: String,
     pub driver_info: String,
+    /// PCI bus id (`bus:device.function`, e.g. `0000:01:00.0`) where the driver reports it,
+    /// else empty: ties the adapter to a scheduler's GPU, since Vulkan ignores
+    /// `CUDA_VISIBLE_DEVICES`.
+    pub pci_bus_id: String,
 }
 
 impl AdapterDesc {

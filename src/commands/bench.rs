@@ -168,13 +168,7 @@ pub fn run_fdm_with(a: &BenchFdmArgs, device: &crate::cli::DeviceArgs) -> Result
             if a.json {
                 return serde_json::to_string(&r).map_err(|e| Error::Usage(e.to_string()));
             }
-            let ad = r.adapter.clone().unwrap_or_else(|| crate::backend::AdapterDesc {
-                name: String::new(),
-                backend: String::new(),
-                device_type: String::new(),
-                driver: String::new(),
-                driver_info: String::new(),
-            });
+            let ad = r.adapter.clone().unwrap_or_default();
             Ok(format!(
                 "aircraft {}  instances {}  gpu {} ({}, {}, driver {} {})\nftma frames/s {:.0}  ({} frames each, {:.3} s)",
                 r.aircraft,

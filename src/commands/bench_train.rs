@@ -105,7 +105,7 @@ pub fn run_with(a: &BenchTrainArgs, device: &DeviceArgs) -> Result<String, Error
 }
 
 fn run_on(a: &BenchTrainArgs, backends: &[Backend]) -> Result<String, Error> {
-    let targs = crate::cli::TrainArgs { config: a.config.clone(), set: a.set.clone(), backend: None, out: None, json: false, quiet: true };
+    let targs = crate::cli::TrainArgs { layers: a.layers.clone(), backend: None, out: None, json: false, quiet: true };
     let cfg = super::train::resolve(&targs)?;
     let threads = a.threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
     let cpu = super::bench::cpu_name();

@@ -15,7 +15,8 @@ pub fn run(json: bool) -> Result<String, Error> {
     }
     let mut lines = vec![format!("{:<40} {:<8} {:<14} driver", "name", "backend", "device type")];
     for a in &all {
-        lines.push(format!("{:<40} {:<8} {:<14} {} {}", a.name, a.backend, a.device_type, a.driver, a.driver_info));
+        let pci = if a.pci_bus_id.is_empty() { String::new() } else { format!("  (PCI {})", a.pci_bus_id) };
+        lines.push(format!("{:<40} {:<8} {:<14} {} {}{pci}", a.name, a.backend, a.device_type, a.driver, a.driver_info));
     }
     lines.push(match auto {
         Some(n) => format!("--backend auto takes: {n}"),

@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod bench_train;
 pub mod check;
+pub mod config;
 pub mod controls;
 pub mod devices;
 pub mod fly;

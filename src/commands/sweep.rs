@@ -36,14 +36,23 @@ pub fn run(what: &SweepCommand) -> Result<(String, Status), Error> {
             // The plan (every member's config) is checked before anything runs.
             let plan = Plan::load(&a.spec)?;
             let sh = shard_of(&a.shard)?;
+            let budget = a.time_budget.as_deref().map(crate::sweep::time_budget::parse).transpose()?;
             let stop = Arc::new(AtomicBool::new(false));
+            // Set by a signal only: the time budget stops the run too, but a scheduler's
+            // signal after it still gets the orderly stop, not the second signal's exit.
+            let signalled = Arc::new(AtomicBool::new(false));
             for sig in [signal_hook::consts::SIGTERM, signal_hook::consts::SIGINT, signal_hook::consts::SIGUSR1] {
                 // A second signal ends the process at once (exit 1); the first asks for a stop.
-                signal_hook::flag::register_conditional_shutdown(sig, 1, stop.clone()).map_err(|e| Error::io("signal handler", e))?;
-                signal_hook::flag::register(sig, stop.clone()).map_err(|e| Error::io("signal handler", e))?;
+                let fail = |e| Error::io("signal handler", e);
+                signal_hook::flag::register_conditional_shutdown(sig, 1, signalled.clone()).map_err(fail)?;
+                signal_hook::flag::register(sig, signalled.clone()).map_err(fail)?;
+                signal_hook::flag::register(sig, stop.clone()).map_err(fail)?;
             }
             if !a.quiet {
                 eprintln!("shard {}/{} from {}", sh.index, sh.count, sh.source);
+            }
+            if let Some(b) = budget {
+                crate::sweep::time_budget::arm(b, stop.clone());
             }
             let backend = crate::backend::from_flags(
                 Some(&backend_of(&plan, a.device.backend.as_deref())?),
@@ -162,7 +171,7 @@ pub fn bench(a: &BenchSweepArgs) -> Result<String, Error> {
     if a.members == 0 || a.trials == 0 {
         return Err(Error::Usage("--members and --trials must be at least 1".into()));
     }
-    let targs = crate::cli::TrainArgs { config: a.config.clone(), set: a.set.clone(), backend: None, out: None, json: false, quiet: true };
+    let targs = crate::cli::TrainArgs { layers: a.layers.clone(), backend: None, out: None, json: false, quiet: true };
     let mut base = super::train::resolve(&targs)?;
     base.trials = a.trials;
     base.agents = 1;

@@ -11,17 +11,22 @@ pub const DEFAULT_CONFIG: &str = include_str!("../../configs/default.toml");
 /// Resolves the config of `ftma train`: defaults < file (or the embedded default) < --set <
 /// flags.
 pub fn resolve(a: &TrainArgs) -> Result<TrainConfig, Error> {
-    let (name, text) = match &a.config {
-        Some(p) => (p.display().to_string(), std::fs::read_to_string(p).map_err(|e| Error::io(p, e))?),
-        None => ("configs/default.toml (embedded)".to_string(), DEFAULT_CONFIG.to_string()),
-    };
-    let mut sets = a.set.clone();
+    let (name, text) = config_file(&a.layers)?;
+    let mut sets = a.layers.set.clone();
     if let Some(b) = &a.backend {
         sets.push(format!("backend=\"{b}\""));
     }
     let cfg = TrainConfig::resolve(Some((&name, &text)), &sets)?;
     crate::backend::BackendChoice::parse(&cfg.backend).map_err(|e| Error::Config(format!("backend: {e}")))?;
     Ok(cfg)
+}
+
+/// The config file's name and text: `--config`, else the embedded default.
+pub fn config_file(layers: &crate::cli::ConfigLayers) -> Result<(String, String), Error> {
+    Ok(match &layers.config {
+        Some(p) => (p.display().to_string(), std::fs::read_to_string(p).map_err(|e| Error::io(p, e))?),
+        None => ("configs/default.toml (embedded)".to_string(), DEFAULT_CONFIG.to_string()),
+    })
 }
 
 /// Runs `ftma train` (adapter from `--adapter` / `WGPU_ADAPTER_NAME` when not given).

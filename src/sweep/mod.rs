@@ -6,7 +6,7 @@
 //! ```text
 //! DIR/sweep.toml            the spec, as run
 //! DIR/members.jsonl         the plan: {position, id, agent, point, repeat, seed, overrides}
-//! DIR/members/<id>/         one member (one agent): config.toml, member.json,
+//! DIR/members/<id>/         one member (one agent): config.toml, member.json, meta.json,
 //!                           metrics.jsonl, metrics.csv, trajectories/, checkpoints/,
 //!                           summary.json, state.safetensors (while in progress),
 //!                           result.json (written last, atomically)
@@ -18,3 +18,4 @@ pub mod plan;
 pub mod runner;
 pub mod shard;
 pub mod spec;
+pub mod time_budget;

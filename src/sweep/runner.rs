@@ -20,6 +20,7 @@ use crate::sweep::shard::Shard;
 use crate::train::checkpoint;
 use crate::train::config::TrainConfig;
 use crate::train::eval::write_trajectory;
+use crate::train::meta;
 use crate::train::metrics::{median, Summary, TrialMetrics, CSV_HEADER};
 use crate::train::run::{evaluate_and_summarise_with, rollout_of, save_checkpoints};
 use crate::train::trainer::{self, Agent, Setup};
@@ -505,6 +506,7 @@ fn run_batch(
         std::fs::create_dir_all(d.join("trajectories")).map_err(|e| Error::io(d, e))?;
         write_atomic(&d.join("config.toml"), &m.cfg.to_toml())?;
         write_atomic(&d.join("member.json"), &serde_json::to_string_pretty(&member_json(m)).unwrap_or_default())?;
+        write_member_meta(d, m, &opts.backend, (first > 0).then_some(first))?;
         let st = st.take();
         writers.push(Metrics::create(d, st.as_ref().map_or(&[][..], |s| &s.jsonl), st.as_ref().map_or(&[][..], |s| &s.csv))?);
         rows.push(st.map(|s| s.rows.into_iter().map(|r| vec![r]).collect()).unwrap_or_default());
@@ -543,6 +545,9 @@ fn run_batch(
                 save_state(d, m, a)?;
             }
             if stop && trial + 1 < trials {
+                for d in &dirs {
+                    meta::finish(d, "interrupted", t0.elapsed().as_secs_f64())?;
+                }
                 if !opts.quiet {
                     eprintln!("stopped after trial {}: state of {} member(s) saved; rerun to continue", trial + 1, members.len());
                 }
@@ -566,7 +571,8 @@ fn run_batch(
         let mut out = vec![];
         for &k in ks.iter() {
             if opts.stop.load(Ordering::SeqCst) {
-                out.push(save_state(&dirs[k], members[k], &agents[k]).map(|_| false));
+                let saved = save_state(&dirs[k], members[k], &agents[k]);
+                out.push(saved.and_then(|_| meta::finish(&dirs[k], "interrupted", t0.elapsed().as_secs_f64())).map(|_| false));
                 continue;
             }
             let t1 = std::time::Instant::now();
@@ -612,6 +618,7 @@ fn run_es_member(
     std::fs::create_dir_all(dir.join("trajectories")).map_err(|e| Error::io(&dir, e))?;
     write_atomic(&dir.join("config.toml"), &m.cfg.to_toml())?;
     write_atomic(&dir.join("member.json"), &serde_json::to_string_pretty(&member_json(m)).unwrap_or_default())?;
+    write_member_meta(&dir, m, &opts.backend, None)?;
     let mut writer = Metrics::create(&dir, &[], &[])?;
     let mut cfg = m.cfg.clone();
     cfg.agents = 1;
@@ -630,6 +637,7 @@ fn run_es_member(
     }
     drop(writer);
     if rows.len() < cfg.trials {
+        meta::finish(&dir, "interrupted", t0.elapsed().as_secs_f64())?;
         if !opts.quiet {
             eprintln!(
                 "stopped after generation {} of {}: evolution-strategy member {} starts again on the rerun",
@@ -644,6 +652,12 @@ fn run_es_member(
     let on = rollout.as_mut().map(|r| &mut **r as &mut dyn trainer::Rollout);
     finish_member(setup, m, &agents[0], &rows, &dir, train_s, std::time::Instant::now(), on, &opts.backend)?;
     Ok(BatchOutcome::Done)
+}
+
+/// Writes a member's meta.json as it starts (or resumes from trial `resumed`).
+fn write_member_meta(dir: &Path, m: &Member, backend: &Backend, resumed: Option<usize>) -> Result<(), Error> {
+    let info = meta::RunInfo { cfg: &m.cfg, backend, member: Some(&m.id), resumed_from_trial: resumed };
+    meta::RunMeta::start(&info).write(dir)
 }
 
 /// Evaluates a member and writes its summary and, last, its result.json.
@@ -667,6 +681,7 @@ fn finish_member(
         obj.insert("adapter".into(), serde_json::to_value(a).unwrap_or_default());
     }
     write_atomic(&dir.join("summary.json"), &serde_json::to_string_pretty(&summary_json).unwrap_or_default())?;
+    meta::finish(dir, "complete", summary.wall_s)?;
     let result = serde_json::json!({
         "status": "complete",
         "id": m.id,

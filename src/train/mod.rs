@@ -8,6 +8,7 @@ pub mod config;
 pub mod es;
 pub mod eval;
 pub mod imitate;
+pub mod meta;
 pub mod metrics;
 pub mod run;
 pub mod trainer;

@@ -192,13 +192,35 @@ pub fn rollout_of(backend: &crate::backend::Backend) -> Option<Box<dyn trainer::
 
 /// As [`train`], the agents' trials (training and evaluation) flown on `backend`; the
 /// adapter is recorded in summary.json.
+/// With `out`, meta.json records the run's provenance and ends as "complete" or "failed".
 pub fn train_with(cfg: TrainConfig, out: Option<&Path>, quiet: bool, backend: &crate::backend::Backend) -> Result<Summary, Error> {
-    let mut rollout = rollout_of(backend);
     let started = std::time::Instant::now();
     if let Some(o) = out {
         std::fs::create_dir_all(o).map_err(|e| Error::io(o, e))?;
         std::fs::write(o.join("config.toml"), cfg.to_toml()).map_err(|e| Error::io(o.join("config.toml"), e))?;
+        let info = crate::train::meta::RunInfo { cfg: &cfg, backend, member: None, resumed_from_trial: None };
+        crate::train::meta::RunMeta::start(&info).write(o)?;
     }
+    let result = train_into(cfg, out, quiet, backend, started);
+    if let Some(o) = out {
+        let status = if result.is_ok() { "complete" } else { "failed" };
+        let ended = crate::train::meta::finish(o, status, started.elapsed().as_secs_f64());
+        if result.is_ok() {
+            ended?;
+        }
+    }
+    result
+}
+
+/// The body of [`train_with`]: trains, evaluates and writes the run's files into `out`.
+fn train_into(
+    cfg: TrainConfig,
+    out: Option<&Path>,
+    quiet: bool,
+    backend: &crate::backend::Backend,
+    started: std::time::Instant,
+) -> Result<Summary, Error> {
+    let mut rollout = rollout_of(backend);
     let setup = Setup::new(cfg)?;
     let cfg = &setup.cfg;
     if !quiet {

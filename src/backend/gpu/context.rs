@@ -35,6 +35,7 @@ pub fn describe(a: &wgpu::Adapter) -> AdapterDesc {
         device_type: format!("{:?}", i.device_type),
         driver: i.driver.clone(),
         driver_info: i.driver_info.clone(),
+        pci_bus_id: i.device_pci_bus_id.clone(),
     }
 }
 

@@ -1,0 +1,270 @@
+//! `ftma config show`: the training configuration a run would use, one dotted key per line,
+//! each with where its value came from (the built-in default, the config file or `--set`) and
+//! the default beside any value that differs from it. The text is itself a TOML config:
+//! `ftma train --config` on it resolves to the same configuration.
+
+use crate::cli::ConfigShowArgs;
+use crate::error::Error;
+use crate::train::config::TrainConfig;
+
+/// Where a key's effective value was set last.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Source {
+    /// The built-in default (`TrainConfig::default()`, which configs/default.toml lists).
+    Default,
+    /// The config file named by `--config` (or the embedded configs/default.toml).
+    File(String),
+    /// A `--set key=value` flag.
+    Set,
+}
+
+impl Source {
+    fn label(&self) -> String {
+        match self {
+            Source::Default => "default".to_string(),
+            Source::File(f) => f.clone(),
+            Source::Set => "--set".to_string(),
+        }
+    }
+}
+
+/// One leaf of the resolved configuration.
+#[derive(Debug, Clone)]
+pub struct Entry {
+    /// Dotted key path, segments unquoted (e.g. `["aircraft", "init_props", "gear/gear-cmd-norm"]`).
+    pub path: Vec<String>,
+    /// Its effective value.
+    pub value: toml::Value,
+    /// Where it was set.
+    pub source: Source,
+    /// The built-in default, when it differs from the effective value (None: equal or no default).
+    pub default: Option<toml::Value>,
+}
+
+/// Resolves `args` as `ftma train` would and lists every leaf key with its source.
+pub fn entries(args: &ConfigShowArgs) -> Result<(TrainConfig, Vec<Entry>), Error> {
+    let (name, text) = crate::commands::train::config_file(&args.layers)?;
+    let cfg = TrainConfig::resolve(Some((&name, &text)), &args.layers.set)?;
+    // The embedded file lists exactly the built-in defaults, so without --config every key
+    // not set by --set is a default.
+    let file_value: toml::Value = match &args.layers.config {
+        Some(_) => text.parse::<toml::Table>().map(toml::Value::Table).map_err(|e| Error::Config(format!("{name}: {e}")))?,
+        None => toml::Value::Table(toml::Table::new()),
+    };
+    let default_value = to_value(&TrainConfig::default())?;
+    let mut leaves = vec![];
+    flatten(&to_value(&cfg)?, &mut vec![], &mut leaves);
+    let set_paths: Vec<Vec<String>> =
+        args.layers.set.iter().filter_map(|s| s.split_once('=')).map(|(k, _)| k.trim().split('.').map(str::to_string).collect()).collect();
+    let entries = leaves
+        .into_iter()
+        .map(|(path, value)| {
+            let source = if set_paths.iter().any(|p| path.starts_with(p)) {
+                Source::Set
+            } else if lookup_covering(&file_value, &path) {
+                Source::File(name.clone())
+            } else {
+                Source::Default
+            };
+            let default = lookup(&default_value, &path).filter(|d| *d != &value).cloned();
+            Entry { path, value, source, default }
+        })
+        .collect();
+    Ok((cfg, entries))
+}
+
+/// Runs `ftma config show`.
+pub fn show(args: &ConfigShowArgs) -> Result<String, Error> {
+    let (_, entries) = entries(args)?;
+    if args.json {
+        let rows: Vec<serde_json::Value> = entries
+            .iter()
+            .map(|e| {
+                serde_json::json!({
+                    "key": dotted(&e.path),
+                    "value": json(&e.value),
+                    "source": e.source.label(),
+                    "default": e.default.as_ref().map(json),
+                })
+            })
+            .collect();
+        return Ok(serde_json::to_string_pretty(&rows).unwrap_or_default());
+    }
+    let lines: Vec<(String, String)> = entries
+        .iter()
+        .map(|e| {
+            let assignment = format!("{} = {}", dotted(&e.path), inline(&e.value));
+            let note = match &e.default {
+                Some(d) => format!("# {} (default {})", e.source.label(), inline(d)),
+                None => format!("# {}", e.source.label()),
+            };
+            (assignment, note)
+        })
+        .collect();
+    let width = lines.iter().map(|(a, _)| a.chars().count()).max().unwrap_or(0).min(60);
+    let mut out = String::from("# ftma config show: the resolved training configuration (TOML; `ftma train --config` accepts it)\n");
+    for (a, n) in lines {
+        out.push_str(&format!("{a:<width$}  {n}\n"));
+    }
+    Ok(out.trim_end().to_string())
+}
+
+fn to_value(cfg: &TrainConfig) -> Result<toml::Value, Error> {
+    toml::Value::try_from(cfg).map_err(|e| Error::Config(e.to_string()))
+}
+
+/// Leaves of `v` (non-table values, and empty tables) with their paths.
+fn flatten(v: &toml::Value, path: &mut Vec<String>, out: &mut Vec<(Vec<String>, toml::Value)>) {
+    match v.as_table() {
+        Some(t) if !t.is_empty() => {
+            for (k, child) in t {
+                path.push(k.clone());
+                flatten(child, path, out);
+                path.pop();
+            }
+        }
+        _ => out.push((path.clone(), v.clone())),
+    }
+}
+
+/// The value at `path` in `v`, if any.
+fn lookup<'a>(v: &'a toml::Value, path: &[String]) -> Option<&'a toml::Value> {
+    path.iter().try_fold(v, |cur, k| cur.as_table()?.get(k))
+}
+
+/// Whether `v` sets `path` itself or a leaf above it (a key whose value holds `path`).
+fn lookup_covering(v: &toml::Value, path: &[String]) -> bool {
+    let mut cur = v;
+    for k in path {
+        match cur.as_table().and_then(|t| t.get(k)) {
+            Some(next) => cur = next,
+            None => return false,
+        }
+    }
+    true
+}
+
+/// A dotted TOML key, quoting segments that are not bare keys.
+fn dotted(path: &[String]) -> String {
+    path.iter()
+        .map(|s| {
+            if !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
+                s.clone()
+            } else {
+                inline(&toml::Value::String(s.clone()))
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(".")
+}
+
+/// A value as inline TOML (tables as `{ k = v }`).
+fn inline(v: &toml::Value) -> String {
+    match v {
+        toml::Value::Table(t) => {
+            let items: Vec<String> = t.iter().map(|(k, x)| format!("{} = {}", dotted(std::slice::from_ref(k)), inline(x))).collect();
+            if items.is_empty() {
+                "{}".to_string()
+            } else {
+                format!("{{ {} }}", items.join(", "))
+            }
+        }
+        toml::Value::Array(a) => format!("[{}]", a.iter().map(inline).collect::<Vec<_>>().join(", ")),
+        toml::Value::Float(x) => float(*x),
+        other => other.to_string(),
+    }
+}
+
+/// A value as JSON, floats narrowed as in [`float`].
+fn json(v: &toml::Value) -> serde_json::Value {
+    match v {
+        toml::Value::Float(x) => {
+            float(*x).parse::<f64>().ok().and_then(serde_json::Number::from_f64).map_or(serde_json::Value::Null, Into::into)
+        }
+        toml::Value::Array(a) => a.iter().map(json).collect(),
+        toml::Value::Table(t) => t.iter().map(|(k, x)| (k.clone(), json(x))).collect::<serde_json::Map<_, _>>().into(),
+        other => serde_json::to_value(other).unwrap_or(serde_json::Value::Null),
+    }
+}
+
+/// A float as TOML. The config's f32 fields arrive widened to f64 (0.05 as
+/// 0.05000000074505806); they print as the shortest decimal of the f32, which parses back to
+/// the same f32.
+fn float(x: f64) -> String {
+    let narrow = x as f32;
+    let text = if x.is_finite() && narrow as f64 == x { narrow.to_string() } else { x.to_string() };
+    match text.as_str() {
+        "NaN" => "nan".into(),
+        "inf" => "inf".into(),
+        "-inf" => "-inf".into(),
+        t if t.contains(['.', 'e', 'E']) => text,
+        _ => format!("{text}.0"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cli::ConfigLayers;
+
+    fn args(config: Option<&str>, set: &[&str]) -> ConfigShowArgs {
+        let layers = ConfigLayers { config: config.map(Into::into), set: set.iter().map(|s| s.to_string()).collect() };
+        ConfigShowArgs { layers, json: false }
+    }
+
+    #[test]
+    fn shown_config_resolves_to_the_same_config() {
+        let a = args(None, &["learning.lambda=0.5", "aircraft.name=f16", "observation.ranges.h_ft=[7000.0, 13000.0]"]);
+        let (cfg, _) = entries(&a).unwrap();
+        let text = show(&a).unwrap();
+        let again = TrainConfig::resolve(Some(("shown", &text)), &[]).unwrap();
+        assert_eq!(again, cfg);
+        assert_eq!(again.learning.lambda, 0.5);
+    }
+
+    #[test]
+    fn sources_name_the_layer_that_set_each_key() {
+        let dir = std::env::temp_dir().join(format!("ftma-config-show-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("c.toml");
+        std::fs::write(&file, "agents = 3\n[learning]\nlambda = 0.7\ngamma = 0.95\n").unwrap();
+        let a = args(Some(file.to_str().unwrap()), &["learning.gamma=0.9", "network.hidden=12"]);
+        let (_, es) = entries(&a).unwrap();
+        let get = |k: &str| es.iter().find(|e| dotted(&e.path) == k).unwrap_or_else(|| panic!("{k} missing"));
+        assert_eq!(get("agents").source, Source::File(file.display().to_string()));
+        assert_eq!(get("agents").default, Some(toml::Value::Integer(8)));
+        // Set in the file to its default value: the file is the source, no default shown.
+        assert_eq!(get("learning.lambda").source, Source::File(file.display().to_string()));
+        assert_eq!(get("learning.lambda").default, None);
+        assert_eq!(get("learning.gamma").source, Source::Set);
+        assert_eq!(get("learning.gamma").value, toml::Value::Float(0.9));
+        assert_eq!(get("network.hidden").source, Source::Set);
+        assert_eq!(get("learning.method").source, Source::Default);
+        let text = show(&a).unwrap();
+        assert!(text.lines().any(|l| l.starts_with("learning.gamma = 0.9") && l.ends_with("# --set (default 0.99)")), "{text}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn keys_that_are_not_bare_are_quoted() {
+        let (_, es) = entries(&args(None, &[])).unwrap();
+        let gear = es.iter().find(|e| e.path.last().is_some_and(|k| k == "gear/gear-cmd-norm")).expect("init_props listed");
+        assert_eq!(dotted(&gear.path), "aircraft.init_props.\"gear/gear-cmd-norm\"");
+        assert_eq!(gear.source, Source::Default);
+    }
+
+    #[test]
+    fn floats_print_as_their_shortest_decimals() {
+        assert_eq!(float(0.05f32 as f64), "0.05");
+        assert_eq!(float(0.99), "0.99");
+        assert_eq!(float(8000.0), "8000.0");
+        assert_eq!(float(1e-7f32 as f64), "0.0000001");
+        assert_eq!(float(f64::NAN), "nan");
+    }
+
+    #[test]
+    fn bad_keys_are_errors_naming_them() {
+        let e = show(&args(None, &["network.hiden=3"])).unwrap_err().to_string();
+        assert!(e.contains("hiden"), "{e}");
+    }
+}

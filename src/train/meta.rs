@@ -1,0 +1,218 @@
+//! `meta.json`: the provenance of a run directory (a `ftma train --out` run or a sweep
+//! member): tool version and git commit, the command line, host, scheduler job ids, the
+//! executor and GPU adapter, the seed and size, and the timings. Written when the run starts
+//! (`status = "running"`) and rewritten when it ends (`"complete"`, with its finish time and
+//! wall seconds); a rerun that resumes a member rewrites it with `resumed_from_trial`.
+
+use crate::backend::Backend;
+use crate::error::Error;
+use crate::sweep::runner::write_atomic;
+use serde::Serialize;
+use std::path::Path;
+
+/// The file name in a run directory.
+pub const META_FILE: &str = "meta.json";
+
+/// Scheduler variables recorded when set: SLURM, Kubernetes Indexed Jobs, AWS Batch, Google
+/// Batch, SGE, PBS, LSF.
+const SCHEDULER_VARS: &[&str] = &[
+    "SLURM_JOB_ID",
+    "SLURM_ARRAY_JOB_ID",
+    "SLURM_ARRAY_TASK_ID",
+    "SLURM_ARRAY_TASK_COUNT",
+    "SLURM_JOB_NODELIST",
+    "SLURM_RESTART_COUNT",
+    "JOB_COMPLETION_INDEX",
+    "AWS_BATCH_JOB_ID",
+    "AWS_BATCH_JOB_ARRAY_INDEX",
+    "BATCH_JOB_UID",
+    "BATCH_TASK_INDEX",
+    "JOB_ID",
+    "SGE_TASK_ID",
+    "PBS_JOBID",
+    "PBS_ARRAY_INDEX",
+    "LSB_JOBID",
+    "LSB_JOBINDEX",
+    "CUDA_VISIBLE_DEVICES",
+    "WGPU_ADAPTER_NAME",
+];
+
+/// The machine a run ran on.
+#[derive(Debug, Clone, Serialize)]
+pub struct Host {
+    pub hostname: String,
+    pub os: String,
+    pub arch: String,
+    /// Threads the process may use (`std::thread::available_parallelism`).
+    pub cpus: usize,
+    /// /proc/cpuinfo's first "model name" (empty where there is none).
+    pub cpu_model: String,
+}
+
+/// The contents of `meta.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunMeta {
+    pub tool: &'static str,
+    pub version: &'static str,
+    /// Commit the binary was built from ("unknown" when built outside a git checkout).
+    pub git_sha: &'static str,
+    /// "true" when tracked files differed from that commit at build time ("unknown" without git).
+    pub git_dirty: &'static str,
+    pub build_profile: &'static str,
+    pub command: Vec<String>,
+    pub host: Host,
+    /// The scheduler variables set in the environment (name → value).
+    pub scheduler: std::collections::BTreeMap<String, String>,
+    /// "cpu" or "gpu".
+    pub backend: &'static str,
+    /// The GPU adapter (name, API, type, driver, PCI bus) on the GPU backend.
+    pub adapter: Option<crate::backend::AdapterDesc>,
+    pub seed: u64,
+    pub agents: usize,
+    pub trials: usize,
+    pub aircraft: String,
+    /// The sweep member id, for a member's directory.
+    pub member: Option<String>,
+    /// The trial a resumed member continued from (None: started from scratch).
+    pub resumed_from_trial: Option<usize>,
+    pub status: &'static str,
+    /// UTC, RFC 3339 (seconds).
+    pub started_utc: String,
+    pub finished_utc: Option<String>,
+    /// Wall seconds from `started_utc` to the end (this process's part of the run).
+    pub wall_s: Option<f64>,
+}
+
+/// What a run is: its config and, for a sweep member, its id and resume point.
+pub struct RunInfo<'a> {
+    pub cfg: &'a crate::train::config::TrainConfig,
+    pub backend: &'a Backend,
+    pub member: Option<&'a str>,
+    pub resumed_from_trial: Option<usize>,
+}
+
+impl RunMeta {
+    /// The metadata of a run starting now.
+    pub fn start(info: &RunInfo) -> RunMeta {
+        RunMeta {
+            tool: "ftma",
+            version: env!("CARGO_PKG_VERSION"),
+            git_sha: env!("FTMA_GIT_SHA"),
+            git_dirty: env!("FTMA_GIT_DIRTY"),
+            build_profile: if cfg!(debug_assertions) { "debug" } else { "release" },
+            command: std::env::args().collect(),
+            host: host(),
+            scheduler: SCHEDULER_VARS.iter().filter_map(|k| std::env::var(k).ok().map(|v| (k.to_string(), v))).collect(),
+            backend: info.backend.name(),
+            adapter: info.backend.adapter(),
+            seed: info.cfg.seed,
+            agents: info.cfg.agents,
+            trials: info.cfg.trials,
+            aircraft: info.cfg.aircraft.name.clone(),
+            member: info.member.map(str::to_string),
+            resumed_from_trial: info.resumed_from_trial,
+            status: "running",
+            started_utc: utc_now(),
+            finished_utc: None,
+            wall_s: None,
+        }
+    }
+
+    /// Writes it into `dir` (atomically).
+    pub fn write(&self, dir: &Path) -> Result<(), Error> {
+        write_atomic(&dir.join(META_FILE), &serde_json::to_string_pretty(self).unwrap_or_default())
+    }
+}
+
+/// Marks `dir`'s meta.json as ended with `status` after `wall_s` seconds (a missing or
+/// unreadable file is left alone: the metadata never fails a run that computed its results).
+pub fn finish(dir: &Path, status: &str, wall_s: f64) -> Result<(), Error> {
+    let path = dir.join(META_FILE);
+    let Some(mut v) = std::fs::read_to_string(&path).ok().and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok()) else {
+        return Ok(());
+    };
+    if let Some(o) = v.as_object_mut() {
+        o.insert("status".into(), status.into());
+        o.insert("finished_utc".into(), utc_now().into());
+        o.insert("wall_s".into(), serde_json::json!(wall_s));
+    }
+    write_atomic(&path, &serde_json::to_string_pretty(&v).unwrap_or_default())
+}
+
+fn host() -> Host {
+    let hostname = std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .ok()
+        .map(|s| s.trim().to_string())
+        .or_else(|| std::env::var("HOSTNAME").ok())
+        .or_else(|| std::env::var("COMPUTERNAME").ok())
+        .unwrap_or_default();
+    let cpu_model = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| t.lines().find(|l| l.starts_with("model name")).and_then(|l| l.split_once(':')).map(|(_, v)| v.trim().to_string()))
+        .unwrap_or_default();
+    Host {
+        hostname,
+        os: std::env::consts::OS.to_string(),
+        arch: std::env::consts::ARCH.to_string(),
+        cpus: std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+        cpu_model,
+    }
+}
+
+/// The current UTC time, RFC 3339 to the second.
+pub fn utc_now() -> String {
+    let secs = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs() as i64).unwrap_or(0);
+    rfc3339(secs)
+}
+
+/// Seconds since 1970-01-01T00:00:00Z as RFC 3339 (proleptic Gregorian calendar; H. Hinnant's
+/// days-to-civil algorithm).
+pub fn rfc3339(secs: i64) -> String {
+    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!("{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z", rem / 3600, rem % 3600 / 60, rem % 60)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn utc_dates_are_calendar_dates() {
+        assert_eq!(rfc3339(0), "1970-01-01T00:00:00Z");
+        assert_eq!(rfc3339(951_782_400), "2000-02-29T00:00:00Z");
+        assert_eq!(rfc3339(1_798_761_599), "2026-12-31T23:59:59Z");
+        assert_eq!(rfc3339(-1), "1969-12-31T23:59:59Z");
+    }
+
+    #[test]
+    fn start_then_finish_records_status_and_timing() {
+        let dir = std::env::temp_dir().join(format!("ftma-meta-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let cfg = crate::train::config::TrainConfig::default();
+        let m = RunMeta::start(&RunInfo { cfg: &cfg, backend: &Backend::Cpu, member: Some("abc"), resumed_from_trial: Some(25) });
+        m.write(&dir).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join(META_FILE)).unwrap()).unwrap();
+        assert_eq!(v["status"], "running");
+        assert_eq!(v["member"], "abc");
+        assert_eq!(v["resumed_from_trial"], 25);
+        assert_eq!(v["backend"], "cpu");
+        assert!(v["adapter"].is_null());
+        assert_eq!(v["seed"], cfg.seed);
+        assert!(v["git_sha"].as_str().is_some_and(|s| s == "unknown" || s.len() == 40), "{}", v["git_sha"]);
+        finish(&dir, "complete", 1.5).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join(META_FILE)).unwrap()).unwrap();
+        assert_eq!(v["status"], "complete");
+        assert_eq!(v["wall_s"], 1.5);
+        assert!(v["finished_utc"].as_str().is_some_and(|s| s.ends_with('Z') && s.len() == 20));
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
