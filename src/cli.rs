@@ -73,6 +73,10 @@ pub struct ConfigLayers {
     /// A TOML config (default: the embedded default, configs/default.toml).
     #[arg(long)]
     pub config: Option<PathBuf>,
+    /// Overrides as one flat JSON object of dotted keys, inline or a file (Optuna's `ask`
+    /// output, W&B's args_json_file); applied after the file, before --set.
+    #[arg(long = "params-json", value_name = "JSON|FILE")]
+    pub params_json: Option<String>,
     /// Override a config key, e.g. --set learning.lambda=0.5 (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
@@ -160,6 +164,14 @@ pub struct SweepRunArgs {
     /// No progress output.
     #[arg(long)]
     pub quiet: bool,
+    /// Per-batch progress lines on stderr: auto, bar and lines show them (plain lines: a
+    /// sweep's log is usually a file), never hides them.
+    #[arg(long, default_value = "auto", value_parser = ["auto", "bar", "lines", "never"])]
+    pub progress: String,
+    /// TensorBoard scalars in every member's directory (`tensorboard --logdir OUT/members`
+    /// shows the members side by side).
+    #[arg(long)]
+    pub tensorboard: bool,
 }
 
 #[derive(Debug, Clone, Args)]
@@ -224,6 +236,14 @@ pub struct TrainArgs {
     /// No progress output.
     #[arg(long)]
     pub quiet: bool,
+    /// Progress on stderr: auto (a refreshed line on a terminal, plain lines every 5%
+    /// otherwise), bar, lines or never.
+    #[arg(long, default_value = "auto", value_parser = ["auto", "bar", "lines", "never"])]
+    pub progress: String,
+    /// Also write TensorBoard scalars (population statistics per trial, then the evaluation)
+    /// to OUT/events.out.tfevents.* (needs --out).
+    #[arg(long, requires = "out")]
+    pub tensorboard: bool,
 }
 
 #[derive(Debug, Clone, Args)]

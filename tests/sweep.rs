@@ -388,7 +388,8 @@ fn a_sweep_killed_and_rerun_matches_an_uninterrupted_run() {
     assert!(rows.lines().next().unwrap().starts_with("id,point,repeat,seed,learning.lambda,network.learning_rate,"));
     // Two members per batch, state every 2 trials; SIGKILL once the first member is done.
     let b = d.join("b");
-    let mut child = sweep_run(&s, &b, &["--max-batch", "2", "--checkpoint-every", "2"]);
+    // (with TensorBoard scalars, which must not change any result)
+    let mut child = sweep_run(&s, &b, &["--max-batch", "2", "--checkpoint-every", "2", "--tensorboard"]);
     let t0 = Instant::now();
     while complete(&b) == 0 {
         assert!(t0.elapsed() < Duration::from_secs(120), "no member finished");
@@ -402,10 +403,29 @@ fn a_sweep_killed_and_rerun_matches_an_uninterrupted_run() {
     let done = complete(&b);
     assert!(done < 8, "killed mid-run ({done} of 8 complete)");
     // The rerun (other packing: everything left in one batch) finishes the rest.
-    let o = sweep_run(&s, &b, &["--json"]).wait_with_output().unwrap();
+    let o = sweep_run(&s, &b, &["--json", "--tensorboard"]).wait_with_output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(report["skipped"].as_u64().unwrap() as usize, done);
+    // Every member's event files, read together, hold every training trial and the evaluation.
+    let trials = ftma::sweep::plan::Plan::load(&s).unwrap().members[0].cfg.trials as i64;
+    for e in std::fs::read_dir(b.join("members")).unwrap().filter_map(|e| e.ok()) {
+        let mut steps = BTreeSet::new();
+        let mut eval = false;
+        for f in std::fs::read_dir(e.path()).unwrap().filter_map(|f| f.ok()) {
+            if !f.file_name().to_string_lossy().starts_with("events.out.tfevents.") {
+                continue;
+            }
+            for (step, values) in ftma::report::tensorboard::read_scalars(&f.path()).unwrap() {
+                if values.iter().any(|(t, _)| t == "train/accuracy_median") {
+                    steps.insert(step);
+                }
+                eval |= step == trials && values.iter().any(|(t, _)| t == "eval/return_mean");
+            }
+        }
+        assert_eq!(steps, (0..trials).collect::<BTreeSet<_>>(), "{:?}", e.path());
+        assert!(eval, "{:?}: evaluation scalars", e.path());
+    }
     assert_eq!(complete(&b), 8);
     assert_eq!(results(&b), rows, "results.csv after kill + rerun equals the uninterrupted run's");
     assert_eq!(member_files(&b, "metrics.csv"), member_files(&a, "metrics.csv"), "per-member metrics too");

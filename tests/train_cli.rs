@@ -71,6 +71,71 @@ fn config_show_prints_the_resolved_config_with_sources() {
 }
 
 #[test]
+fn progress_is_lines_off_a_terminal_and_never_hides_it() {
+    if common::jsbsim_root_or_skip("progress_is_lines_off_a_terminal_and_never_hides_it").is_none() {
+        return;
+    }
+    let smoke = common::repo().join("configs/smoke.toml");
+    let stderr = |progress: &str| {
+        let o = Command::new(FTMA)
+            .args(["train", "--config", smoke.to_str().unwrap(), "--backend", "cpu", "--progress", progress])
+            .output()
+            .unwrap();
+        assert!(o.status.success());
+        String::from_utf8_lossy(&o.stderr).to_string()
+    };
+    // stderr is a pipe here: auto gives plain lines, no carriage returns.
+    let auto = stderr("auto");
+    assert!(auto.lines().any(|l| l.starts_with("trial 6/6")) && !auto.contains('\r'), "{auto}");
+    assert!(stderr("bar").contains("\rtrial 6/6"));
+    let never = stderr("never");
+    assert!(!never.contains("trial "), "{never}");
+    assert!(never.contains("ftma train:"), "other messages stay: {never}");
+}
+
+#[test]
+fn tensorboard_scalars_are_the_metrics_population_statistics() {
+    if common::jsbsim_root_or_skip("tensorboard_scalars_are_the_metrics_population_statistics").is_none() {
+        return;
+    }
+    let out = tmp("tb");
+    let (code, _, stderr) = train(&out, &["--tensorboard"]);
+    assert_eq!(code, 0, "{stderr}");
+    let files: Vec<PathBuf> = std::fs::read_dir(&out)
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.file_name().unwrap().to_string_lossy().starts_with("events.out.tfevents."))
+        .collect();
+    assert_eq!(files.len(), 1, "one event file");
+    let events = ftma::report::tensorboard::read_scalars(&files[0]).unwrap();
+    let value = |step: i64, tag: &str| {
+        events.iter().filter(|(s, _)| *s == step).flat_map(|(_, v)| v.iter()).find(|(t, _)| t == tag).map(|(_, x)| *x)
+    };
+    // Per trial: the median over agents of the accuracy in metrics.csv, as f32.
+    let csv = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
+    for trial in 0..6 {
+        let acc: Vec<f64> = csv
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').collect::<Vec<_>>())
+            .filter(|c| c[2] == "train" && c[1] == trial.to_string())
+            .map(|c| c[8].parse().unwrap())
+            .collect();
+        assert_eq!(acc.len(), 2);
+        let want = ftma::train::metrics::median(&acc) as f32;
+        assert_eq!(value(trial, "train/accuracy_median"), Some(want), "trial {trial}");
+    }
+    // The evaluation and the baselines one step past the last trial.
+    for tag in ["eval/return_mean", "eval/captured_fraction", "pcontrol/return_mean"] {
+        assert!(value(6, tag).is_some_and(f32::is_finite), "{tag} at step 6");
+    }
+    // Without a run directory there is nowhere to write it.
+    let o = Command::new(FTMA).args(["train", "--tensorboard"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--out"));
+}
+
+#[test]
 fn smoke_run_writes_everything_and_is_deterministic() {
     if common::jsbsim_root_or_skip("smoke_run_writes_everything_and_is_deterministic").is_none() {
         return;

@@ -105,8 +105,7 @@ pub fn run_with(a: &BenchTrainArgs, device: &DeviceArgs) -> Result<String, Error
 }
 
 fn run_on(a: &BenchTrainArgs, backends: &[Backend]) -> Result<String, Error> {
-    let targs = crate::cli::TrainArgs { layers: a.layers.clone(), backend: None, out: None, json: false, quiet: true };
-    let cfg = super::train::resolve(&targs)?;
+    let cfg = super::train::resolve_layers(&a.layers, None)?;
     let threads = a.threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
     let cpu = super::bench::cpu_name();
     let adapter = backends.iter().find_map(|b| b.adapter());

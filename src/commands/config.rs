@@ -7,13 +7,15 @@ use crate::cli::ConfigShowArgs;
 use crate::error::Error;
 use crate::train::config::TrainConfig;
 
-/// Where a key's effective value was set last.
+/// Where a key's effective value was set last (file < --params-json < --set).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Source {
     /// The built-in default (`TrainConfig::default()`, which configs/default.toml lists).
     Default,
     /// The config file named by `--config` (or the embedded configs/default.toml).
     File(String),
+    /// A key of `--params-json`.
+    ParamsJson,
     /// A `--set key=value` flag.
     Set,
 }
@@ -23,6 +25,7 @@ impl Source {
         match self {
             Source::Default => "default".to_string(),
             Source::File(f) => f.clone(),
+            Source::ParamsJson => "--params-json".to_string(),
             Source::Set => "--set".to_string(),
         }
     }
@@ -44,7 +47,7 @@ pub struct Entry {
 /// Resolves `args` as `ftma train` would and lists every leaf key with its source.
 pub fn entries(args: &ConfigShowArgs) -> Result<(TrainConfig, Vec<Entry>), Error> {
     let (name, text) = crate::commands::train::config_file(&args.layers)?;
-    let cfg = TrainConfig::resolve(Some((&name, &text)), &args.layers.set)?;
+    let cfg = TrainConfig::resolve(Some((&name, &text)), &crate::commands::train::override_sets(&args.layers)?)?;
     // The embedded file lists exactly the built-in defaults, so without --config every key
     // not set by --set is a default.
     let file_value: toml::Value = match &args.layers.config {
@@ -54,13 +57,21 @@ pub fn entries(args: &ConfigShowArgs) -> Result<(TrainConfig, Vec<Entry>), Error
     let default_value = to_value(&TrainConfig::default())?;
     let mut leaves = vec![];
     flatten(&to_value(&cfg)?, &mut vec![], &mut leaves);
-    let set_paths: Vec<Vec<String>> =
-        args.layers.set.iter().filter_map(|s| s.split_once('=')).map(|(k, _)| k.trim().split('.').map(str::to_string).collect()).collect();
+    let paths = |sets: &[String]| -> Vec<Vec<String>> {
+        sets.iter().filter_map(|s| s.split_once('=')).map(|(k, _)| k.trim().split('.').map(str::to_string).collect()).collect()
+    };
+    let set_paths = paths(&args.layers.set);
+    let params_paths = match &args.layers.params_json {
+        Some(p) => paths(&crate::train::params_json::sets(p)?),
+        None => vec![],
+    };
     let entries = leaves
         .into_iter()
         .map(|(path, value)| {
             let source = if set_paths.iter().any(|p| path.starts_with(p)) {
                 Source::Set
+            } else if params_paths.iter().any(|p| path.starts_with(p)) {
+                Source::ParamsJson
             } else if lookup_covering(&file_value, &path) {
                 Source::File(name.clone())
             } else {
@@ -208,7 +219,7 @@ mod tests {
     use crate::cli::ConfigLayers;
 
     fn args(config: Option<&str>, set: &[&str]) -> ConfigShowArgs {
-        let layers = ConfigLayers { config: config.map(Into::into), set: set.iter().map(|s| s.to_string()).collect() };
+        let layers = ConfigLayers { config: config.map(Into::into), params_json: None, set: set.iter().map(|s| s.to_string()).collect() };
         ConfigShowArgs { layers, json: false }
     }
 
@@ -243,6 +254,18 @@ mod tests {
         let text = show(&a).unwrap();
         assert!(text.lines().any(|l| l.starts_with("learning.gamma = 0.9") && l.ends_with("# --set (default 0.99)")), "{text}");
         std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn params_json_sits_between_the_file_and_set() {
+        let mut a = args(None, &["learning.gamma=0.9"]);
+        a.layers.params_json = Some(r#"{"learning.gamma": 0.95, "learning.lambda": 0.4}"#.into());
+        let (cfg, es) = entries(&a).unwrap();
+        assert_eq!(cfg.learning.gamma, 0.9, "--set wins");
+        assert_eq!(cfg.learning.lambda, 0.4);
+        let get = |k: &str| es.iter().find(|e| dotted(&e.path) == k).unwrap().source.clone();
+        assert_eq!(get("learning.gamma"), Source::Set);
+        assert_eq!(get("learning.lambda"), Source::ParamsJson);
     }
 
     #[test]

@@ -65,6 +65,8 @@ pub fn run(what: &SweepCommand) -> Result<(String, Status), Error> {
                 checkpoint_every: a.checkpoint_every,
                 max_batch: a.max_batch.unwrap_or(0),
                 quiet: a.quiet,
+                progress: !a.quiet && a.progress != "never",
+                tensorboard: a.tensorboard,
                 stop,
                 backend,
             };
@@ -171,8 +173,7 @@ pub fn bench(a: &BenchSweepArgs) -> Result<String, Error> {
     if a.members == 0 || a.trials == 0 {
         return Err(Error::Usage("--members and --trials must be at least 1".into()));
     }
-    let targs = crate::cli::TrainArgs { layers: a.layers.clone(), backend: None, out: None, json: false, quiet: true };
-    let mut base = super::train::resolve(&targs)?;
+    let mut base = super::train::resolve_layers(&a.layers, None)?;
     base.trials = a.trials;
     base.agents = 1;
     // Members: learning rates log-spaced over 1e-4..1e-2, λ cycling 0.3, 0.6, 0.9, one seed each.

@@ -11,14 +11,30 @@ pub const DEFAULT_CONFIG: &str = include_str!("../../configs/default.toml");
 /// Resolves the config of `ftma train`: defaults < file (or the embedded default) < --set <
 /// flags.
 pub fn resolve(a: &TrainArgs) -> Result<TrainConfig, Error> {
-    let (name, text) = config_file(&a.layers)?;
-    let mut sets = a.layers.set.clone();
-    if let Some(b) = &a.backend {
+    resolve_layers(&a.layers, a.backend.as_deref())
+}
+
+/// Resolves a config file (or the embedded default) and `--set` overrides, then `backend`
+/// (the `--backend` flag) over them.
+pub fn resolve_layers(layers: &crate::cli::ConfigLayers, backend: Option<&str>) -> Result<TrainConfig, Error> {
+    let (name, text) = config_file(layers)?;
+    let mut sets = override_sets(layers)?;
+    if let Some(b) = backend {
         sets.push(format!("backend=\"{b}\""));
     }
     let cfg = TrainConfig::resolve(Some((&name, &text)), &sets)?;
     crate::backend::BackendChoice::parse(&cfg.backend).map_err(|e| Error::Config(format!("backend: {e}")))?;
     Ok(cfg)
+}
+
+/// The overrides in order: `--params-json`'s keys, then `--set`.
+pub fn override_sets(layers: &crate::cli::ConfigLayers) -> Result<Vec<String>, Error> {
+    let mut sets = match &layers.params_json {
+        Some(p) => crate::train::params_json::sets(p)?,
+        None => vec![],
+    };
+    sets.extend(layers.set.iter().cloned());
+    Ok(sets)
 }
 
 /// The config file's name and text: `--config`, else the embedded default.
@@ -37,9 +53,11 @@ pub fn run(a: &TrainArgs) -> Result<String, Error> {
 
 /// Runs `ftma train` on the backend the config (or `--backend`) names.
 pub fn run_with(a: &TrainArgs, adapter: &crate::cli::AdapterArgs) -> Result<String, Error> {
+    let progress = crate::train::progress::ProgressMode::parse(&a.progress)?;
     let cfg = resolve(a)?;
     let backend = crate::backend::from_flags(Some(&cfg.backend), "auto", adapter.name.as_deref(), !a.quiet)?;
-    let summary = crate::train::run::train_with(cfg, a.out.as_deref(), a.quiet || a.json, &backend)?;
+    let report = crate::train::run::Reporting { quiet: a.quiet || a.json, progress, tensorboard: a.tensorboard };
+    let summary = crate::train::run::train_with(cfg, a.out.as_deref(), &report, &backend)?;
     let json = serde_json::to_string_pretty(&summary).unwrap_or_default();
     if a.json {
         return Ok(serde_json::to_string(&summary).unwrap_or_default());

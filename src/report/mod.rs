@@ -6,3 +6,4 @@ pub mod acmi;
 pub mod figure;
 pub mod plots;
 pub mod table;
+pub mod tensorboard;

@@ -15,6 +15,7 @@ use crate::error::Error;
 use crate::fdm::cpu::{Batch, DT};
 use crate::fdm::ir::Model;
 use crate::fdm::props::b;
+use crate::report::tensorboard::EventWriter;
 use crate::sweep::plan::{member_json, Member, Plan};
 use crate::sweep::shard::Shard;
 use crate::train::checkpoint;
@@ -39,6 +40,10 @@ pub struct RunOptions {
     /// Most members per batch (0: no limit).
     pub max_batch: usize,
     pub quiet: bool,
+    /// Per-batch progress lines (`--progress never` and `--quiet` turn them off).
+    pub progress: bool,
+    /// TensorBoard scalars in every member's directory (`--tensorboard`).
+    pub tensorboard: bool,
     /// Set (by a signal handler) to stop after the current trial.
     pub stop: Arc<AtomicBool>,
     /// The executor of the members' trials (training and evaluation; the baselines always fly
@@ -49,7 +54,16 @@ pub struct RunOptions {
 impl RunOptions {
     /// Defaults: all members, state every 25 trials, no batch limit.
     pub fn new(shard: Shard) -> Self {
-        RunOptions { shard, checkpoint_every: 25, max_batch: 0, quiet: true, stop: Arc::new(AtomicBool::new(false)), backend: Backend::Cpu }
+        RunOptions {
+            shard,
+            checkpoint_every: 25,
+            max_batch: 0,
+            quiet: true,
+            progress: false,
+            tensorboard: false,
+            stop: Arc::new(AtomicBool::new(false)),
+            backend: Backend::Cpu,
+        }
     }
 }
 
@@ -143,11 +157,13 @@ struct Metrics {
     jsonl: std::fs::File,
     csv: std::fs::File,
     dir: PathBuf,
+    tensorboard: Option<EventWriter>,
 }
 
 impl Metrics {
-    /// Starts the files afresh with `prior` (the lines kept from an earlier run, verbatim).
-    fn create(dir: &Path, prior_jsonl: &[String], prior_csv: &[String]) -> Result<Self, Error> {
+    /// Starts the files afresh with `prior` (the lines kept from an earlier run, verbatim),
+    /// and with `tensorboard` a new event file (a resumed member's earlier files stay).
+    fn create(dir: &Path, prior_jsonl: &[String], prior_csv: &[String], tensorboard: bool) -> Result<Self, Error> {
         let mut j = prior_jsonl.join("\n");
         if !j.is_empty() {
             j.push('\n');
@@ -163,7 +179,11 @@ impl Metrics {
             let p = dir.join(name);
             std::fs::OpenOptions::new().append(true).open(&p).map_err(|e| Error::io(&p, e))
         };
-        Ok(Metrics { jsonl: open("metrics.jsonl")?, csv: open("metrics.csv")?, dir: dir.to_path_buf() })
+        let tensorboard = match tensorboard {
+            true => Some(EventWriter::create(dir).map_err(|e| Error::io(dir.join("events.out.tfevents.*"), e))?),
+            false => None,
+        };
+        Ok(Metrics { jsonl: open("metrics.jsonl")?, csv: open("metrics.csv")?, dir: dir.to_path_buf(), tensorboard })
     }
 
     /// Appends rows as `MetricsWriter` writes them.
@@ -177,7 +197,11 @@ impl Metrics {
             cs.push('\n');
         }
         self.jsonl.write_all(js.as_bytes()).map_err(|e| Error::io(self.dir.join("metrics.jsonl"), e))?;
-        self.csv.write_all(cs.as_bytes()).map_err(|e| Error::io(self.dir.join("metrics.csv"), e))
+        self.csv.write_all(cs.as_bytes()).map_err(|e| Error::io(self.dir.join("metrics.csv"), e))?;
+        if let Some(tb) = self.tensorboard.as_mut() {
+            tb.rows(rows).map_err(|e| Error::io(tb.path(), e))?;
+        }
+        Ok(())
     }
 }
 
@@ -508,7 +532,8 @@ fn run_batch(
         write_atomic(&d.join("member.json"), &serde_json::to_string_pretty(&member_json(m)).unwrap_or_default())?;
         write_member_meta(d, m, &opts.backend, (first > 0).then_some(first))?;
         let st = st.take();
-        writers.push(Metrics::create(d, st.as_ref().map_or(&[][..], |s| &s.jsonl), st.as_ref().map_or(&[][..], |s| &s.csv))?);
+        let (prior_jsonl, prior_csv) = st.as_ref().map_or((&[][..], &[][..]), |s| (&s.jsonl[..], &s.csv[..]));
+        writers.push(Metrics::create(d, prior_jsonl, prior_csv, opts.tensorboard)?);
         rows.push(st.map(|s| s.rows.into_iter().map(|r| vec![r]).collect()).unwrap_or_default());
     }
     let indices: Vec<usize> = members.iter().map(|m| m.index).collect();
@@ -532,7 +557,7 @@ fn run_batch(
                 write_trajectory(&p, ep, dt, n_actions)?;
             }
         }
-        if !opts.quiet && ((trial + 1).is_multiple_of(every) || trial + 1 == trials) {
+        if opts.progress && ((trial + 1).is_multiple_of(every) || trial + 1 == trials) {
             let acc = median(&rows.iter().filter_map(|r| r.last()).map(|r| r[0].accuracy).collect::<Vec<_>>());
             eprintln!("  trial {}/{}  accuracy(median) {:.3}  {:.1}s", trial + 1, trials, acc, t0.elapsed().as_secs_f64());
         }
@@ -577,7 +602,7 @@ fn run_batch(
             }
             let t1 = std::time::Instant::now();
             let r = rollout.as_mut().map(|r| &mut **r as &mut dyn trainer::Rollout);
-            out.push(finish_member(setup, members[k], &agents[k], &rows[k], &dirs[k], train_s, t1, r, &opts.backend).map(|_| true));
+            out.push(finish_member(setup, members[k], &agents[k], &rows[k], &dirs[k], train_s, t1, r, opts).map(|_| true));
         }
         out
     };
@@ -619,14 +644,14 @@ fn run_es_member(
     write_atomic(&dir.join("config.toml"), &m.cfg.to_toml())?;
     write_atomic(&dir.join("member.json"), &serde_json::to_string_pretty(&member_json(m)).unwrap_or_default())?;
     write_member_meta(&dir, m, &opts.backend, None)?;
-    let mut writer = Metrics::create(&dir, &[], &[])?;
+    let mut writer = Metrics::create(&dir, &[], &[], opts.tensorboard)?;
     let mut cfg = m.cfg.clone();
     cfg.agents = 1;
     let setup = setups.get_mut(&(group, m.seed)).expect("setup made for each seed");
     let mut rollout = rollout_of(&opts.backend);
     let mut write_error = None;
     let on = rollout.as_mut().map(|r| &mut **r as &mut dyn trainer::Rollout);
-    let (agents, rows) = crate::train::es::train(setup, &cfg, opts.quiet, on, |_, rows| {
+    let (agents, rows) = crate::train::es::train(setup, &cfg, !opts.progress, on, |_, rows| {
         if let Err(e) = writer.write(rows) {
             write_error.get_or_insert(e);
         }
@@ -650,7 +675,7 @@ fn run_es_member(
     }
     let train_s = t0.elapsed().as_secs_f64();
     let on = rollout.as_mut().map(|r| &mut **r as &mut dyn trainer::Rollout);
-    finish_member(setup, m, &agents[0], &rows, &dir, train_s, std::time::Instant::now(), on, &opts.backend)?;
+    finish_member(setup, m, &agents[0], &rows, &dir, train_s, std::time::Instant::now(), on, opts)?;
     Ok(BatchOutcome::Done)
 }
 
@@ -671,11 +696,12 @@ fn finish_member(
     train_s: f64,
     t1: std::time::Instant,
     rollout: Option<&mut dyn trainer::Rollout>,
-    backend: &Backend,
+    opts: &RunOptions,
 ) -> Result<(), Error> {
+    let (backend, tensorboard) = (&opts.backend, opts.tensorboard);
     let (mut summary, eval_rows) = evaluate_member(setup, &m.cfg, agent, rows, Some(dir), train_s, rollout, backend.name())?;
     summary.wall_s = train_s + t1.elapsed().as_secs_f64();
-    append_metrics(dir, &eval_rows)?;
+    append_metrics(dir, &eval_rows, tensorboard.then_some(m.cfg.trials))?;
     let mut summary_json = serde_json::to_value(&summary).unwrap_or_default();
     if let (Some(a), Some(obj)) = (backend.adapter(), summary_json.as_object_mut()) {
         obj.insert("adapter".into(), serde_json::to_value(a).unwrap_or_default());
@@ -713,8 +739,12 @@ pub fn summary_cells(summary: &Summary) -> serde_json::Map<String, serde_json::V
 }
 
 /// Appends rows to a member's metrics.jsonl and metrics.csv.
-fn append_metrics(dir: &Path, rows: &[TrialMetrics]) -> Result<(), Error> {
+fn append_metrics(dir: &Path, rows: &[TrialMetrics], tensorboard: Option<usize>) -> Result<(), Error> {
     use std::io::Write;
+    if let Some(step) = tensorboard {
+        let fail = |e| Error::io(dir.join("events.out.tfevents.*"), e);
+        EventWriter::create(dir).map_err(fail)?.starting_at(step as i64).rows(rows).map_err(fail)?;
+    }
     let open = |name: &str| {
         let p = dir.join(name);
         std::fs::OpenOptions::new().append(true).open(&p).map_err(|e| Error::io(&p, e))

@@ -76,27 +76,41 @@ impl TrialMetrics {
     }
 }
 
-/// Writes metrics rows to metrics.jsonl and metrics.csv (flushed per trial).
+/// Writes metrics rows to metrics.jsonl and metrics.csv (flushed per trial), and optionally
+/// their population statistics as TensorBoard scalars.
 pub struct MetricsWriter {
     jsonl: std::io::BufWriter<std::fs::File>,
     csv: std::io::BufWriter<std::fs::File>,
+    tensorboard: Option<crate::report::tensorboard::EventWriter>,
 }
 
 impl MetricsWriter {
+    /// Creates metrics.jsonl and metrics.csv (with its header) in `dir`.
     pub fn create(dir: &Path) -> std::io::Result<Self> {
         let jsonl = std::io::BufWriter::new(std::fs::File::create(dir.join("metrics.jsonl"))?);
         let mut csv = std::io::BufWriter::new(std::fs::File::create(dir.join("metrics.csv"))?);
         writeln!(csv, "{CSV_HEADER}")?;
-        Ok(MetricsWriter { jsonl, csv })
+        Ok(MetricsWriter { jsonl, csv, tensorboard: None })
     }
 
+    /// Also writes each batch of rows as TensorBoard scalars into `dir`.
+    pub fn with_tensorboard(mut self, dir: &Path) -> std::io::Result<Self> {
+        self.tensorboard = Some(crate::report::tensorboard::EventWriter::create(dir)?);
+        Ok(self)
+    }
+
+    /// Appends `rows` (one trial of every agent, or an evaluation) and flushes.
     pub fn write(&mut self, rows: &[TrialMetrics]) -> std::io::Result<()> {
         for r in rows {
             writeln!(self.jsonl, "{}", serde_json::to_string(r).unwrap_or_default())?;
             writeln!(self.csv, "{}", r.csv_row())?;
         }
         self.jsonl.flush()?;
-        self.csv.flush()
+        self.csv.flush()?;
+        if let Some(tb) = self.tensorboard.as_mut() {
+            tb.rows(rows)?;
+        }
+        Ok(())
     }
 }
 

@@ -10,5 +10,7 @@ pub mod eval;
 pub mod imitate;
 pub mod meta;
 pub mod metrics;
+pub mod params_json;
+pub mod progress;
 pub mod run;
 pub mod trainer;

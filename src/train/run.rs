@@ -7,57 +7,10 @@ use crate::train::checkpoint;
 use crate::train::config::TrainConfig;
 use crate::train::eval::write_trajectory;
 use crate::train::metrics::{mean, median, MetricsWriter, Summary, TrialMetrics};
+use crate::train::progress::{Progress, ProgressMode};
 use crate::train::trainer::{self, Agent, Pilot, Setup};
 use std::collections::BTreeMap;
-use std::io::IsTerminal;
 use std::path::Path;
-
-/// Progress: a refreshed line on a terminal, plain lines otherwise.
-struct Progress {
-    tty: bool,
-    total: usize,
-    started: std::time::Instant,
-    every: usize,
-    quiet: bool,
-}
-
-impl Progress {
-    fn new(total: usize, quiet: bool) -> Self {
-        Progress { tty: std::io::stderr().is_terminal(), total, started: std::time::Instant::now(), every: (total / 20).max(1), quiet }
-    }
-
-    fn tick(&self, trial: usize, rows: &[TrialMetrics]) {
-        if self.quiet || (!self.tty && !(trial + 1).is_multiple_of(self.every) && trial + 1 != self.total) {
-            return;
-        }
-        let acc = median(&rows.iter().map(|r| r.accuracy).collect::<Vec<_>>());
-        let steps = mean(&rows.iter().map(|r| r.steps as f64).collect::<Vec<_>>());
-        let ended = rows.iter().filter(|r| r.end != "time_limit").count();
-        let dh = median(&rows.iter().map(|r| r.final_abs_dh_ft).collect::<Vec<_>>());
-        let el = self.started.elapsed().as_secs_f64();
-        let eta = el / (trial + 1) as f64 * (self.total - trial - 1) as f64;
-        let line = format!(
-            "trial {}/{}  accuracy(median) {:.3}  steps {:.0}  crash/depart {}/{}  final |dH| {:.0} ft  {:.0}s elapsed, {:.0}s left",
-            trial + 1,
-            self.total,
-            acc,
-            steps,
-            ended,
-            rows.len(),
-            dh,
-            el,
-            eta
-        );
-        if self.tty {
-            eprint!("\r{line}\x1b[K");
-            if trial + 1 == self.total {
-                eprintln!();
-            }
-        } else {
-            eprintln!("{line}");
-        }
-    }
-}
 
 /// Saves every agent's checkpoint (safetensors + JSON sidecar) into `dir`.
 pub fn save_checkpoints(dir: &Path, setup: &Setup, agents: &[Agent]) -> Result<(), Error> {
@@ -175,10 +128,28 @@ pub fn evaluate_and_summarise_with(
     Ok((summary, all))
 }
 
+/// What a run reports besides its files: messages, progress and TensorBoard scalars.
+#[derive(Debug, Clone, Copy)]
+pub struct Reporting {
+    /// No messages at all on stderr.
+    pub quiet: bool,
+    /// Per-trial (or per-generation) progress; `quiet` turns it off too.
+    pub progress: ProgressMode,
+    /// Also write TensorBoard scalars (events.out.tfevents.*) into the run directory.
+    pub tensorboard: bool,
+}
+
+impl Reporting {
+    /// Messages and automatic progress, no TensorBoard file (or nothing at all when `quiet`).
+    pub fn new(quiet: bool) -> Self {
+        Reporting { quiet, progress: ProgressMode::Auto, tensorboard: false }
+    }
+}
+
 /// Trains as `ftma train` does; `out` receives config.toml, metrics, trajectories,
 /// checkpoints and summary.json.
 pub fn train(cfg: TrainConfig, out: Option<&Path>, quiet: bool) -> Result<Summary, Error> {
-    train_with(cfg, out, quiet, &crate::backend::Backend::Cpu)
+    train_with(cfg, out, &Reporting::new(quiet), &crate::backend::Backend::Cpu)
 }
 
 /// The rollout of a backend: None for the CPU executor (the trainer's own `fly`).
@@ -193,7 +164,7 @@ pub fn rollout_of(backend: &crate::backend::Backend) -> Option<Box<dyn trainer::
 /// As [`train`], the agents' trials (training and evaluation) flown on `backend`; the
 /// adapter is recorded in summary.json.
 /// With `out`, meta.json records the run's provenance and ends as "complete" or "failed".
-pub fn train_with(cfg: TrainConfig, out: Option<&Path>, quiet: bool, backend: &crate::backend::Backend) -> Result<Summary, Error> {
+pub fn train_with(cfg: TrainConfig, out: Option<&Path>, report: &Reporting, backend: &crate::backend::Backend) -> Result<Summary, Error> {
     let started = std::time::Instant::now();
     if let Some(o) = out {
         std::fs::create_dir_all(o).map_err(|e| Error::io(o, e))?;
@@ -201,7 +172,9 @@ pub fn train_with(cfg: TrainConfig, out: Option<&Path>, quiet: bool, backend: &c
         let info = crate::train::meta::RunInfo { cfg: &cfg, backend, member: None, resumed_from_trial: None };
         crate::train::meta::RunMeta::start(&info).write(o)?;
     }
-    let result = train_into(cfg, out, quiet, backend, started);
+    let progress = if report.quiet { ProgressMode::Never } else { report.progress };
+    let report = Reporting { progress, ..*report };
+    let result = train_into(cfg, out, &report, backend, started);
     if let Some(o) = out {
         let status = if result.is_ok() { "complete" } else { "failed" };
         let ended = crate::train::meta::finish(o, status, started.elapsed().as_secs_f64());
@@ -216,10 +189,11 @@ pub fn train_with(cfg: TrainConfig, out: Option<&Path>, quiet: bool, backend: &c
 fn train_into(
     cfg: TrainConfig,
     out: Option<&Path>,
-    quiet: bool,
+    report: &Reporting,
     backend: &crate::backend::Backend,
     started: std::time::Instant,
 ) -> Result<Summary, Error> {
+    let (quiet, progress) = (report.quiet, report.progress);
     let mut rollout = rollout_of(backend);
     let setup = Setup::new(cfg)?;
     let cfg = &setup.cfg;
@@ -237,13 +211,16 @@ fn train_into(
     let mut agents: Vec<Agent> = (0..cfg.agents).map(|i| Agent::new(i, &setup)).collect();
     let mut batch = Batch::new(setup.model.clone(), cfg.agents);
     let mut writer = match out {
-        Some(o) => Some(MetricsWriter::create(o).map_err(|e| Error::io(o.join("metrics.jsonl"), e))?),
+        Some(o) => {
+            let w = MetricsWriter::create(o).map_err(|e| Error::io(o.join("metrics.jsonl"), e))?;
+            Some(if report.tensorboard { w.with_tensorboard(o).map_err(|e| Error::io(o.join("events.out.tfevents.*"), e))? } else { w })
+        }
         None => None,
     };
     if cfg.learning.algorithm == "es" {
         let mut write_error = None;
         let on = rollout.as_mut().map(|r| &mut **r as &mut dyn trainer::Rollout);
-        let (trained, all_rows) = crate::train::es::train(&setup, cfg, quiet, on, |_, rows| {
+        let (trained, all_rows) = crate::train::es::train(&setup, cfg, !progress.shows(), on, |_, rows| {
             if let (Some(w), Some(o)) = (writer.as_mut(), out) {
                 if let Err(e) = w.write(rows) {
                     write_error.get_or_insert(Error::io(o.join("metrics.jsonl"), e));
@@ -257,7 +234,7 @@ fn train_into(
         agents = trained;
         return finish(&setup, &agents, out, &all_rows, started.elapsed().as_secs_f64(), writer.as_mut(), rollout.as_mut(), backend);
     }
-    let progress = Progress::new(cfg.trials, quiet);
+    let progress = Progress::new(cfg.trials, progress);
     let mut all_rows = Vec::with_capacity(cfg.trials);
     let mut alarmed = vec![false; agents.len()];
     let dt = cfg.frames_per_decision() as f64 * DT as f64;

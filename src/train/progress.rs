@@ -1,0 +1,113 @@
+//! Progress of long work on stderr: `--progress auto|bar|lines|never` (default auto: a
+//! line refreshed in place on a terminal, plain lines every 5% otherwise, so SLURM and CI logs
+//! get no control characters).
+
+use crate::error::Error;
+use crate::train::metrics::{mean, median, TrialMetrics};
+use std::io::IsTerminal;
+
+/// How progress is shown.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ProgressMode {
+    /// `Bar` when stderr is a terminal, else `Lines`.
+    Auto,
+    /// One line refreshed in place (carriage return), every trial.
+    Bar,
+    /// A plain line every 5% of the work and at the end.
+    Lines,
+    /// No progress (other messages stay).
+    Never,
+}
+
+impl ProgressMode {
+    /// Parses a `--progress` value; the error names the flag and the choices.
+    pub fn parse(text: &str) -> Result<Self, Error> {
+        match text.trim() {
+            "auto" => Ok(ProgressMode::Auto),
+            "bar" => Ok(ProgressMode::Bar),
+            "lines" => Ok(ProgressMode::Lines),
+            "never" => Ok(ProgressMode::Never),
+            other => Err(Error::Usage(format!("--progress '{other}': expected auto, bar, lines or never"))),
+        }
+    }
+
+    /// `Auto` made concrete for this process's stderr.
+    pub fn resolve(self) -> Self {
+        match self {
+            ProgressMode::Auto if std::io::stderr().is_terminal() => ProgressMode::Bar,
+            ProgressMode::Auto => ProgressMode::Lines,
+            other => other,
+        }
+    }
+
+    /// Whether anything is shown.
+    pub fn shows(self) -> bool {
+        self != ProgressMode::Never
+    }
+}
+
+/// Per-trial progress of `ftma train` on stderr.
+pub struct Progress {
+    mode: ProgressMode,
+    total: usize,
+    started: std::time::Instant,
+    every: usize,
+}
+
+impl Progress {
+    /// Progress over `total` trials (`Auto` resolved against stderr here).
+    pub fn new(total: usize, mode: ProgressMode) -> Self {
+        Progress { mode: mode.resolve(), total, started: std::time::Instant::now(), every: (total / 20).max(1) }
+    }
+
+    /// Reports trial `trial` (0-based) from its rows.
+    pub fn tick(&self, trial: usize, rows: &[TrialMetrics]) {
+        let due = (trial + 1).is_multiple_of(self.every) || trial + 1 == self.total;
+        match self.mode {
+            ProgressMode::Never => return,
+            ProgressMode::Lines | ProgressMode::Auto if !due => return,
+            _ => {}
+        }
+        let acc = median(&rows.iter().map(|r| r.accuracy).collect::<Vec<_>>());
+        let steps = mean(&rows.iter().map(|r| r.steps as f64).collect::<Vec<_>>());
+        let ended = rows.iter().filter(|r| r.end != "time_limit").count();
+        let dh = median(&rows.iter().map(|r| r.final_abs_dh_ft).collect::<Vec<_>>());
+        let el = self.started.elapsed().as_secs_f64();
+        let eta = el / (trial + 1) as f64 * (self.total - trial - 1) as f64;
+        let line = format!(
+            "trial {}/{}  accuracy(median) {:.3}  steps {:.0}  crash/depart {}/{}  final |dH| {:.0} ft  {:.0}s elapsed, {:.0}s left",
+            trial + 1,
+            self.total,
+            acc,
+            steps,
+            ended,
+            rows.len(),
+            dh,
+            el,
+            eta
+        );
+        if self.mode == ProgressMode::Bar {
+            eprint!("\r{line}\x1b[K");
+            if trial + 1 == self.total {
+                eprintln!();
+            }
+        } else {
+            eprintln!("{line}");
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn progress_values_parse_and_bad_ones_name_the_flag() {
+        assert_eq!(ProgressMode::parse("never").unwrap(), ProgressMode::Never);
+        assert_eq!(ProgressMode::parse("bar").unwrap(), ProgressMode::Bar);
+        assert_eq!(ProgressMode::Lines.resolve(), ProgressMode::Lines);
+        assert_ne!(ProgressMode::Auto.resolve(), ProgressMode::Auto);
+        let e = ProgressMode::parse("verbose").unwrap_err().to_string();
+        assert!(e.contains("--progress") && e.contains("never"), "{e}");
+    }
+}
