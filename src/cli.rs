@@ -59,6 +59,11 @@ pub enum Command {
     },
     /// Figures (PNG and SVG) of a training run directory or a sweep directory.
     Plot(PlotArgs),
+    /// Print a shell completion script, e.g. `ftma completions bash > ~/.local/share/bash-completion/completions/ftma`.
+    Completions {
+        /// bash, zsh, fish, elvish or powershell.
+        shell: clap_complete::Shell,
+    },
     /// Training configurations.
     Config {
         #[command(subcommand)]
@@ -107,6 +112,8 @@ pub enum SweepCommand {
     Run(SweepRunArgs),
     /// Write DIR/results.csv: every parameter and the summary metrics of each finished member.
     Collect(SweepCollectArgs),
+    /// Where a sweep stands: members complete, running, interrupted, failed, not started.
+    Status(SweepStatusArgs),
 }
 
 /// Which shard of a sweep.
@@ -181,6 +188,15 @@ pub struct SweepCollectArgs {
     /// Output CSV (default: DIR/results.csv).
     #[arg(long)]
     pub out: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct SweepStatusArgs {
+    /// The sweep directory.
+    pub dir: PathBuf,
+    /// Print one JSON object (planned, counts, members).
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Debug, Clone, Args)]

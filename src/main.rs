@@ -28,6 +28,11 @@ fn main() -> ExitCode {
         },
         Command::Plot(a) => commands::plot::run(a),
         Command::Config { what: ConfigCommand::Show(a) } => commands::config::show(a),
+        Command::Completions { shell } => {
+            let mut script = Vec::new();
+            clap_complete::generate(*shell, &mut <Cli as clap::CommandFactory>::command(), "ftma", &mut script);
+            Ok(String::from_utf8_lossy(&script).trim_end().to_string())
+        }
         Command::Aircraft { what: AircraftCommand::Check { aircraft, jsbsim_root } } => {
             commands::check::run(aircraft, jsbsim_root.as_deref())
         }

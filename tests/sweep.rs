@@ -485,6 +485,22 @@ fn sigterm_saves_state_exits_75_and_the_rerun_continues() {
             .collect()
     };
     assert!(statuses(&b).iter().any(|s| s == "\"interrupted\""), "{:?}", statuses(&b));
+    // `sweep status` reads the same from the directory.
+    let standing = |dir: &Path| -> serde_json::Value {
+        let (code, text, stderr) = run(&["sweep", "status", dir.to_str().unwrap(), "--json"]);
+        assert_eq!(code, 0, "{stderr}");
+        serde_json::from_str(&text).unwrap()
+    };
+    let st = standing(&b);
+    assert_eq!(st["planned"], 4);
+    let count = |st: &serde_json::Value, k: &str| st["counts"][k].as_u64().unwrap_or(0);
+    assert!(count(&st, "interrupted") >= 1, "{st}");
+    assert_eq!(count(&st, "interrupted") + count(&st, "complete") + count(&st, "pending"), 4, "{st}");
+    let stopped = st["members"].as_array().unwrap().iter().find(|m| m["status"] == "interrupted").unwrap();
+    assert_eq!(stopped["state_saved"], true);
+    assert!(stopped["trials_done"].as_u64().unwrap() >= 3 && stopped["trials"] == 40, "{stopped}");
+    let (_, text, _) = run(&["sweep", "status", b.to_str().unwrap()]);
+    assert!(text.starts_with(&format!("{} of 4 planned member(s) complete", count(&st, "complete"))), "{text}");
     let o = sweep_run(&s, &b, &["--json"]).wait_with_output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
@@ -499,6 +515,7 @@ fn sigterm_saves_state_exits_75_and_the_rerun_continues() {
     assert_eq!(left, 0, "no state is left once complete");
     let done = statuses(&b);
     assert!(done.len() == 4 && done.iter().all(|s| s == "\"complete\""), "{done:?}");
+    assert_eq!(count(&standing(&b), "complete"), 4);
     let resumed = member_files(&b, "meta.json")
         .iter()
         .filter(|(_, t)| serde_json::from_str::<serde_json::Value>(t).unwrap()["resumed_from_trial"].as_u64().is_some_and(|n| n > 0))

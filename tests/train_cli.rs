@@ -61,6 +61,15 @@ fn config_show_prints_the_resolved_config_with_sources() {
     .unwrap();
     let again = ftma::train::config::TrainConfig::resolve(Some(("shown", &text)), &[]).unwrap();
     assert_eq!(again, direct);
+    // --params-json (Optuna's `ask` output as it is) sits between the file and --set.
+    let asked = r#"{"number": 0, "params": {"learning.lambda": 0.4, "network.hidden": 12}}"#;
+    let (code, text, err) = show(&["--params-json", asked, "--set", "network.hidden=14"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(text.lines().any(|l| l.starts_with("learning.lambda = 0.4") && l.contains("# --params-json")), "{text}");
+    assert!(text.lines().any(|l| l.starts_with("network.hidden = 14") && l.contains("# --set")), "{text}");
+    let (code, _, err) = show(&["--params-json", "{\"learning.lambda\": null}"]);
+    assert_eq!(code, Some(3), "{err}");
+    assert!(err.contains("--params-json") && err.contains("learning.lambda"), "{err}");
     let (code, json, _) = show(&["--json"]);
     assert_eq!(code, Some(0));
     let rows: serde_json::Value = serde_json::from_str(&json).unwrap();

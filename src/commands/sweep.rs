@@ -97,6 +97,11 @@ pub fn run(what: &SweepCommand) -> Result<(String, Status), Error> {
             let (done, planned, path) = collect::collect(&a.dir, a.out.as_deref())?;
             Ok((format!("{done} of {planned} member(s) complete; wrote {}", path.display()), Status::Done))
         }
+        SweepCommand::Status(a) => {
+            let s = crate::sweep::status::status(&a.dir)?;
+            let text = if a.json { serde_json::to_string(&s).unwrap_or_default() } else { crate::sweep::status::describe(&s) };
+            Ok((text, Status::Done))
+        }
     }
 }
 

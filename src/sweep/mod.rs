@@ -18,4 +18,5 @@ pub mod plan;
 pub mod runner;
 pub mod shard;
 pub mod spec;
+pub mod status;
 pub mod time_budget;

@@ -6,10 +6,10 @@
 use crate::error::Error;
 
 /// The `key=value` overrides (TOML values) of a `--params-json` argument: inline JSON when it
-/// starts with `{`, else a file holding it. An object with a `params` object inside (Optuna's
+/// starts with `{` or `[`, else a file holding it. An object with a `params` object inside (Optuna's
 /// `ask` output) uses that.
 pub fn sets(arg: &str) -> Result<Vec<String>, Error> {
-    let text = if arg.trim_start().starts_with('{') {
+    let text = if arg.trim_start().starts_with(['{', '[']) {
         arg.to_string()
     } else {
         std::fs::read_to_string(arg).map_err(|e| Error::io(arg, e))?
