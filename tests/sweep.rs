@@ -593,3 +593,49 @@ fn evolution_strategy_members_match_stand_alone_runs() {
     assert_ne!(returns[0], returns[1], "the two learning rates should train differently");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// An evolution-strategy member stopped between generations saves its search; the rerun
+/// continues it and ends exactly where an uninterrupted run ends.
+#[test]
+fn an_evolution_strategy_member_stopped_mid_search_continues_exactly() {
+    let d = tmp("es-stop");
+    let best = common::repo().join("configs/best-x31a.toml");
+    let s = d.join("es.toml");
+    std::fs::write(
+        &s,
+        format!(
+            "base = {:?}\nrepeats = 1\nseed = 5\n[parameters]\n\"trials\" = {{ values = [14] }}\n\"es.pairs\" = {{ values = [2] }}\n\"es.imitate_rounds\" = {{ values = [1] }}\n\"eval.perturbed\" = {{ values = [1] }}\n",
+            best.to_str().unwrap()
+        ),
+    )
+    .unwrap();
+    let a = d.join("a");
+    let o = sweep_run(&s, &a, &["--backend", "cpu"]).wait_with_output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let b = d.join("b");
+    let mut child = sweep_run(&s, &b, &["--backend", "cpu", "--checkpoint-every", "0"]);
+    let t0 = Instant::now();
+    loop {
+        assert!(t0.elapsed() < Duration::from_secs(120), "no generations appeared");
+        assert!(child.try_wait().unwrap().is_none(), "the search ended before the signal");
+        if member_files(&b, "metrics.csv").iter().any(|(_, m)| m.lines().count() > 3) {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    assert!(Command::new("kill").args(["-TERM", &child.id().to_string()]).status().unwrap().success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(75), "{}", String::from_utf8_lossy(&o.stderr));
+    let done_before: Vec<usize> = member_files(&b, "metrics.csv").iter().map(|(_, m)| m.lines().count() - 1).collect();
+    assert!(done_before[0] < 14, "stopped mid-search ({done_before:?} generations)");
+    let o = sweep_run(&s, &b, &["--backend", "cpu", "--json"]).wait_with_output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(report["resumed"], 1, "{report}");
+    assert_eq!(results(&b), results(&a), "stop + continue equals the uninterrupted search");
+    assert_eq!(member_files(&b, "metrics.csv"), member_files(&a, "metrics.csv"));
+    let (_, meta) = &member_files(&b, "meta.json")[0];
+    let meta: serde_json::Value = serde_json::from_str(meta).unwrap();
+    assert_eq!(meta["resumed_from_trial"].as_u64(), Some(done_before[0] as u64), "{meta}");
+    let _ = std::fs::remove_dir_all(&d);
+}

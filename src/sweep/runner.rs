@@ -16,10 +16,12 @@ use crate::fdm::cpu::{Batch, DT};
 use crate::fdm::ir::Model;
 use crate::fdm::props::b;
 use crate::report::tensorboard::EventWriter;
+use crate::rng::Pcg32;
 use crate::sweep::plan::{member_json, Member, Plan};
 use crate::sweep::shard::Shard;
 use crate::train::checkpoint;
 use crate::train::config::TrainConfig;
+use crate::train::es::{EsSnapshot, Resume, SearchSnapshot};
 use crate::train::eval::write_trajectory;
 use crate::train::meta;
 use crate::train::metrics::{median, Summary, TrialMetrics, CSV_HEADER};
@@ -254,32 +256,97 @@ fn load_state(dir: &Path, m: &Member, quiet: bool) -> Option<State> {
         }
     };
     let get = |k: &str| meta.get(k).cloned().unwrap_or_default();
+    if get("format") == ES_STATE_FORMAT {
+        // An evolution-strategy member's search: run_es_member reads it.
+        return None;
+    }
     let trials_done: usize = get("trials_done").parse().ok()?;
     let rng = serde_json::from_str(&get("rng")).ok()?;
     if get("member") != m.id || trials_done > m.cfg.trials || net.hidden != m.cfg.network.hidden {
         warn("saved state belongs to another configuration");
         return None;
     }
-    // The first `trials_done` rows are the training trials (evaluation rows come last).
-    let rows: Vec<TrialMetrics> = read_metrics(&dir.join("metrics.csv")).into_iter().take(trials_done).collect();
-    let jsonl: Vec<String> =
-        std::fs::read_to_string(dir.join("metrics.jsonl")).unwrap_or_default().lines().take(trials_done).map(str::to_string).collect();
-    let csv: Vec<String> = std::fs::read_to_string(dir.join("metrics.csv"))
-        .unwrap_or_default()
-        .lines()
-        .skip(1)
-        .take(trials_done)
-        .map(str::to_string)
-        .collect();
-    let ok = rows.len() == trials_done
-        && jsonl.len() == trials_done
-        && rows.iter().enumerate().all(|(i, r)| r.trial == i && r.kind == "train" && r.agent == m.index)
-        && jsonl.iter().all(|l| serde_json::from_str::<serde_json::Value>(l).is_ok());
-    if !ok {
+    let Some((rows, jsonl, csv)) = prior_metrics(dir, m.index, trials_done) else {
         warn("metrics do not reach the saved trial");
         return None;
-    }
+    };
     Some(State { net, ages, rng, trials_done, q_positive_alarms: get("q_positive_alarms").parse().unwrap_or(0), rows, jsonl, csv })
+}
+
+/// A member's first `n` training rows (of agent `agent`) from its metrics.csv (exact), with
+/// their metrics.jsonl and metrics.csv lines verbatim; None when the files do not hold them.
+fn prior_metrics(dir: &Path, agent: usize, n: usize) -> Option<(Vec<TrialMetrics>, Vec<String>, Vec<String>)> {
+    // The first `n` rows are the training trials (evaluation rows come last).
+    let rows: Vec<TrialMetrics> = read_metrics(&dir.join("metrics.csv")).into_iter().take(n).collect();
+    let jsonl: Vec<String> =
+        std::fs::read_to_string(dir.join("metrics.jsonl")).unwrap_or_default().lines().take(n).map(str::to_string).collect();
+    let csv: Vec<String> =
+        std::fs::read_to_string(dir.join("metrics.csv")).unwrap_or_default().lines().skip(1).take(n).map(str::to_string).collect();
+    let ok = rows.len() == n
+        && jsonl.len() == n
+        && rows.iter().enumerate().all(|(i, r)| r.trial == i && r.kind == "train" && r.agent == agent)
+        && jsonl.iter().all(|l| serde_json::from_str::<serde_json::Value>(l).is_ok());
+    ok.then_some((rows, jsonl, csv))
+}
+
+const ES_STATE_FORMAT: &str = "ftma-sweep-es-state-1";
+
+/// Saves an evolution-strategy member's search after a generation (one file, atomically).
+fn save_es_state(dir: &Path, m: &Member, snap: &EsSnapshot) -> Result<(), Error> {
+    let s = &snap.searches[0];
+    fn json<T: serde::Serialize>(v: &T) -> String {
+        serde_json::to_string(v).unwrap_or_default()
+    }
+    let meta = BTreeMap::from([
+        ("format".to_string(), ES_STATE_FORMAT.to_string()),
+        ("member".to_string(), m.id.clone()),
+        ("generations".to_string(), snap.generations.to_string()),
+        ("adam_m".to_string(), json(&s.m)),
+        ("adam_v".to_string(), json(&s.v)),
+        ("adam_step".to_string(), s.step.to_string()),
+        ("rng".to_string(), json(&s.rng)),
+        ("start_rng".to_string(), json(&snap.start_rng)),
+    ]);
+    checkpoint::save_agent(&dir.join(STATE_FILE), &s.net, &vec![0; s.net.hidden], &meta)
+}
+
+/// Loads an evolution-strategy member's saved search with its rows; None (start afresh)
+/// when there is none or it does not fit.
+fn load_es_state(dir: &Path, m: &Member, quiet: bool) -> Option<(Resume, Vec<String>, Vec<String>)> {
+    let p = dir.join(STATE_FILE);
+    if !p.exists() {
+        return None;
+    }
+    let warn = |why: &str| {
+        if !quiet {
+            eprintln!("member {}: {}: {why}; starting its search afresh", m.id, p.display());
+        }
+    };
+    let (net, _, meta) = checkpoint::load_agent(&p).map_err(|e| warn(&e.to_string())).ok()?;
+    let get = |k: &str| meta.get(k).cloned().unwrap_or_default();
+    let parsed = (|| -> Option<EsSnapshot> {
+        let search = SearchSnapshot {
+            net: net.clone(),
+            m: serde_json::from_str(&get("adam_m")).ok()?,
+            v: serde_json::from_str(&get("adam_v")).ok()?,
+            step: get("adam_step").parse().ok()?,
+            rng: serde_json::from_str(&get("rng")).ok()?,
+        };
+        let start_rng: Pcg32 = serde_json::from_str(&get("start_rng")).ok()?;
+        Some(EsSnapshot { generations: get("generations").parse().ok()?, searches: vec![search], start_rng })
+    })();
+    let fits = |s: &EsSnapshot| get("format") == ES_STATE_FORMAT && get("member") == m.id && s.generations <= m.cfg.trials;
+    let Some(snapshot) = parsed.filter(|s| fits(s) && net.hidden == m.cfg.network.hidden) else {
+        warn("saved state belongs to another configuration");
+        return None;
+    };
+    let generations = snapshot.generations;
+    // A search trains its member as the only agent of a one-agent run: agent 0.
+    let Some((rows, jsonl, csv)) = prior_metrics(dir, 0, generations) else {
+        warn("metrics do not reach the saved generation");
+        return None;
+    };
+    Some((Resume { snapshot, rows: rows.into_iter().map(|r| vec![r]).collect() }, jsonl, csv))
 }
 
 /// Whether two members can fly in one batch: [`trainer::compatible`], the same number of
@@ -428,7 +495,8 @@ pub fn run(plan: &Plan, out: &Path, opts: &RunOptions) -> Result<RunReport, Erro
             continue;
         }
         let st = load_state(&dir, m, opts.quiet);
-        if st.is_some() {
+        let es_resumes = m.cfg.learning.algorithm == "es" && load_es_state(&dir, m, true).is_some();
+        if st.is_some() || es_resumes {
             report.resumed += 1;
         }
         pending.push((m, st));
@@ -628,9 +696,9 @@ fn run_batch(
 }
 
 /// An evolution-strategy member (`learning.algorithm = "es"`): one search trained alone by
-/// [`crate::train::es::train`] on the run's backend, then evaluated as any member. Its
-/// generations are not checkpointed: a member stopped (signal) or killed starts again on the
-/// rerun, and ends with the results an uninterrupted run gives.
+/// [`crate::train::es::train`] on the run's backend, then evaluated as any member. Its search
+/// is saved every `checkpoint_every` generations, after the last and when stopped, and a
+/// rerun continues it from there, ending with the results an uninterrupted run gives.
 fn run_es_member(
     out: &Path,
     m: &Member,
@@ -643,19 +711,28 @@ fn run_es_member(
     std::fs::create_dir_all(dir.join("trajectories")).map_err(|e| Error::io(&dir, e))?;
     write_atomic(&dir.join("config.toml"), &m.cfg.to_toml())?;
     write_atomic(&dir.join("member.json"), &serde_json::to_string_pretty(&member_json(m)).unwrap_or_default())?;
-    write_member_meta(&dir, m, &opts.backend, None)?;
-    let mut writer = Metrics::create(&dir, &[], &[], opts.tensorboard)?;
+    let saved = load_es_state(&dir, m, opts.quiet);
+    let first = saved.as_ref().map(|(r, _, _)| r.snapshot.generations);
+    write_member_meta(&dir, m, &opts.backend, first.filter(|&g| g > 0))?;
+    let (resume, prior_jsonl, prior_csv) = match saved {
+        Some((r, j, c)) => (Some(r), j, c),
+        None => (None, vec![], vec![]),
+    };
+    let mut writer = Metrics::create(&dir, &prior_jsonl, &prior_csv, opts.tensorboard)?;
     let mut cfg = m.cfg.clone();
     cfg.agents = 1;
     let setup = setups.get_mut(&(group, m.seed)).expect("setup made for each seed");
     let mut rollout = rollout_of(&opts.backend);
     let mut write_error = None;
     let on = rollout.as_mut().map(|r| &mut **r as &mut dyn trainer::Rollout);
-    let (agents, rows) = crate::train::es::train(setup, &cfg, !opts.progress, on, |_, rows| {
-        if let Err(e) = writer.write(rows) {
+    let (agents, rows) = crate::train::es::train(setup, &cfg, !opts.progress, on, resume, |gen, rows, snap| {
+        let stop = opts.stop.load(Ordering::SeqCst);
+        let periodic = opts.checkpoint_every > 0 && ((gen + 1).is_multiple_of(opts.checkpoint_every) || gen + 1 == cfg.trials);
+        let written = writer.write(rows).and_then(|_| if stop || periodic { save_es_state(&dir, m, snap) } else { Ok(()) });
+        if let Err(e) = written {
             write_error.get_or_insert(e);
         }
-        write_error.is_none() && !opts.stop.load(Ordering::SeqCst)
+        write_error.is_none() && !stop
     })?;
     if let Some(e) = write_error {
         return Err(e);
@@ -664,14 +741,9 @@ fn run_es_member(
     if rows.len() < cfg.trials {
         meta::finish(&dir, "interrupted", t0.elapsed().as_secs_f64())?;
         if !opts.quiet {
-            eprintln!(
-                "stopped after generation {} of {}: evolution-strategy member {} starts again on the rerun",
-                rows.len(),
-                cfg.trials,
-                m.id
-            );
+            eprintln!("stopped after generation {} of {}: search of member {} saved; rerun to continue", rows.len(), cfg.trials, m.id);
         }
-        return Ok(BatchOutcome::Stopped { finished: 0, saved: 0 });
+        return Ok(BatchOutcome::Stopped { finished: 0, saved: 1 });
     }
     let train_s = t0.elapsed().as_secs_f64();
     let on = rollout.as_mut().map(|r| &mut **r as &mut dyn trainer::Rollout);

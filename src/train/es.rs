@@ -217,6 +217,35 @@ impl Fleet<'_> {
     }
 }
 
+/// The state of every search after a generation: all a resume needs to go on exactly as
+/// an uninterrupted run would (the training starts are drawn again from the seed; the
+/// imitation is not rerun).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EsSnapshot {
+    /// Generations done.
+    pub generations: usize,
+    pub searches: Vec<SearchSnapshot>,
+    /// The generator of each generation's training starts.
+    pub start_rng: Pcg32,
+}
+
+/// One seed's search state: centre weights (in the network), Adam moments and step, noise
+/// generator.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SearchSnapshot {
+    pub net: QNet,
+    pub m: Vec<f32>,
+    pub v: Vec<f32>,
+    pub step: i32,
+    pub rng: Pcg32,
+}
+
+/// A search to continue: its snapshot and the metrics rows of the generations it holds.
+pub struct Resume {
+    pub snapshot: EsSnapshot,
+    pub rows: Vec<Vec<TrialMetrics>>,
+}
+
 /// One seed's search.
 struct Search {
     agent: Agent,
@@ -231,14 +260,16 @@ struct Search {
 /// the trained agents and a metrics row per agent and generation (the centre weights flown
 /// greedily from the nominal start).
 /// The flights fly on `rollout` when given (the GPU), else on the CPU executor.
-/// `on_generation` gets each generation's rows and returns whether to go on: false stops
-/// after that generation (fewer rows than `cfg.trials` come back).
+/// `on_generation` gets each generation's rows and the state after it, and returns whether
+/// to go on: false stops after that generation (fewer rows than `cfg.trials` come back).
+/// `resume` continues a search from a snapshot (its rows come back first).
 pub fn train(
     setup: &Setup,
     cfg: &TrainConfig,
     quiet: bool,
     rollout: Option<&mut dyn trainer::Rollout>,
-    mut on_generation: impl FnMut(usize, &[TrialMetrics]) -> bool,
+    resume: Option<Resume>,
+    mut on_generation: impl FnMut(usize, &[TrialMetrics], &EsSnapshot) -> bool,
 ) -> Result<(Vec<Agent>, Vec<Vec<TrialMetrics>>), Error> {
     let mut fleet = Fleet { rollout };
     let es = &cfg.es;
@@ -268,12 +299,34 @@ pub fn train(
     let mut pool_setup = Setup::with_model(cfg.clone(), setup.model.clone())?;
     pool_setup.starts = pool;
     let pool = &pool_setup;
-    if es.imitate_rounds > 0 {
-        imitate_teacher(setup, cfg, &mut searches, pool, &mut fleet, quiet)?;
-    }
+    let first = match resume {
+        Some(r) => {
+            if r.snapshot.searches.len() != searches.len() || r.rows.len() != r.snapshot.generations {
+                return Err(Error::Config("evolution-strategy resume: the snapshot does not fit this configuration".into()));
+            }
+            for (s, snap) in searches.iter_mut().zip(r.snapshot.searches) {
+                if snap.net.w1.len() != s.agent.net.w1.len() || snap.net.w2.len() != s.agent.net.w2.len() {
+                    return Err(Error::Config("evolution-strategy resume: the saved network has another shape".into()));
+                }
+                s.agent.net = snap.net;
+                s.theta = params(&s.agent.net);
+                (s.m, s.v, s.step, s.rng) = (snap.m, snap.v, snap.step, snap.rng);
+                s.agent.trials_done = r.snapshot.generations;
+            }
+            start_rng = r.snapshot.start_rng;
+            rows_all = r.rows;
+            rows_all.len()
+        }
+        None => {
+            if es.imitate_rounds > 0 {
+                imitate_teacher(setup, cfg, &mut searches, pool, &mut fleet, quiet)?;
+            }
+            0
+        }
+    };
     let total = cfg.agents * n_cand * n_starts;
     let started = std::time::Instant::now();
-    for gen in 0..cfg.trials {
+    for gen in first..cfg.trials {
         // This generation's starts: the nominal one, then random ones from the pool.
         let starts: Vec<usize> = (0..n_starts).map(|k| if k == 0 { 0 } else { 1 + start_rng.below(8) as usize }).collect();
         let mut noises: Vec<Vec<Vec<f32>>> = Vec::new();
@@ -356,7 +409,15 @@ pub fn train(
                 started.elapsed().as_secs_f64()
             );
         }
-        let go_on = on_generation(gen, &rows);
+        let snapshot = EsSnapshot {
+            generations: gen + 1,
+            searches: searches
+                .iter()
+                .map(|s| SearchSnapshot { net: s.agent.net.clone(), m: s.m.clone(), v: s.v.clone(), step: s.step, rng: s.rng.clone() })
+                .collect(),
+            start_rng: start_rng.clone(),
+        };
+        let go_on = on_generation(gen, &rows, &snapshot);
         rows_all.push(rows);
         if !go_on {
             break;

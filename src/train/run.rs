@@ -220,7 +220,7 @@ fn train_into(
     if cfg.learning.algorithm == "es" {
         let mut write_error = None;
         let on = rollout.as_mut().map(|r| &mut **r as &mut dyn trainer::Rollout);
-        let (trained, all_rows) = crate::train::es::train(&setup, cfg, !progress.shows(), on, |_, rows| {
+        let (trained, all_rows) = crate::train::es::train(&setup, cfg, !progress.shows(), on, None, |_, rows, _| {
             if let (Some(w), Some(o)) = (writer.as_mut(), out) {
                 if let Err(e) = w.write(rows) {
                     write_error.get_or_insert(Error::io(o.join("metrics.jsonl"), e));
