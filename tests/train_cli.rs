@@ -234,6 +234,9 @@ fn smoke_run_writes_everything_and_is_deterministic() {
     let ev: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(ev["eval_flights"], 2);
     assert!(a.join("eval/trajectories/eval_agent001_start1.csv").is_file());
+    let eval_meta: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(a.join("eval/meta.json")).unwrap()).unwrap();
+    assert_eq!(eval_meta["status"], "complete");
+    assert!(eval_meta["command"].as_array().unwrap().iter().any(|c| c == "eval"));
     // A missing checkpoint, or one without its sidecar, is named (exit 2).
     let lone = a.join("lone.safetensors");
     std::fs::copy(a.join("checkpoints/agent001.safetensors"), &lone).unwrap();

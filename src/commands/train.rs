@@ -120,6 +120,8 @@ fn eval_on(a: &EvalArgs, backend: &crate::backend::Backend) -> Result<String, Er
     let started = std::time::Instant::now();
     if let Some(o) = &a.out {
         std::fs::create_dir_all(o).map_err(|e| Error::io(o, e))?;
+        let info = crate::train::meta::RunInfo { cfg: &setup.cfg, backend, member: None, resumed_from_trial: None };
+        crate::train::meta::RunMeta::start(&info).write(o)?;
     }
     let mut rollout: Option<Box<dyn crate::train::trainer::Rollout>> = match backend {
         crate::backend::Backend::Cpu => None,
@@ -139,6 +141,7 @@ fn eval_on(a: &EvalArgs, backend: &crate::backend::Backend) -> Result<String, Er
         let p = o.join("eval.json");
         std::fs::write(&p, serde_json::to_string_pretty(&serde_json::json!({"summary": summary, "flights": rows})).unwrap_or_default())
             .map_err(|e| Error::io(&p, e))?;
+        crate::train::meta::finish(o, "complete", started.elapsed().as_secs_f64())?;
     }
     Ok(if a.json { serde_json::to_string(&summary).unwrap_or_default() } else { serde_json::to_string_pretty(&rows).unwrap_or_default() })
 }
