@@ -260,6 +260,9 @@ pub struct TrainArgs {
     /// to OUT/events.out.tfevents.* (needs --out).
     #[arg(long, requires = "out")]
     pub tensorboard: bool,
+    /// Replace the results of an earlier run in --out (default: refuse, exit 2).
+    #[arg(long, requires = "out")]
+    pub overwrite: bool,
 }
 
 #[derive(Debug, Clone, Args)]
@@ -279,6 +282,9 @@ pub struct EvalArgs {
     /// Also write a Tacview ACMI track (text ACMI 2.1) of the evaluation flights to FILE.
     #[arg(long, value_name = "FILE")]
     pub acmi: Option<PathBuf>,
+    /// Replace the results of an earlier evaluation in --out (default: refuse, exit 2).
+    #[arg(long, requires = "out")]
+    pub overwrite: bool,
 }
 
 /// Which executor runs a command (`--backend`, `--adapter`).

@@ -212,6 +212,16 @@ fn smoke_run_writes_everything_and_is_deterministic() {
     }
     let golden = std::fs::read_to_string(common::repo().join("tests/golden/smoke-metrics-hash.txt")).unwrap();
     assert_eq!(format!("{h:#018x}"), golden.trim(), "metrics of configs/smoke.toml changed");
+    // Training into a directory that holds a run is refused (exit 2, nothing touched) unless
+    // --overwrite, which replaces it.
+    let before = std::fs::read_to_string(a.join("metrics.csv")).unwrap();
+    let (code, _, stderr) = train(&a, &["--set", "seed=9"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("already holds a run") && stderr.contains("--overwrite"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(a.join("metrics.csv")).unwrap(), before);
+    let (code, _, stderr) = train(&a, &["--overwrite"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(metrics_hash(&a), h, "the replaced run is the same run");
     // A different seed gives different metrics.
     let c = tmp("c");
     assert_eq!(train(&c, &["--set", "seed=8"]).0, 0);
@@ -237,6 +247,17 @@ fn smoke_run_writes_everything_and_is_deterministic() {
     let eval_meta: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(a.join("eval/meta.json")).unwrap()).unwrap();
     assert_eq!(eval_meta["status"], "complete");
     assert!(eval_meta["command"].as_array().unwrap().iter().any(|c| c == "eval"));
+    let again = Command::new(FTMA)
+        .args([
+            "eval",
+            "--checkpoint",
+            a.join("checkpoints/agent001.safetensors").to_str().unwrap(),
+            "--out",
+            a.join("eval").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(again.status.code(), Some(2), "an evaluation is not overwritten by accident");
     // A missing checkpoint, or one without its sidecar, is named (exit 2).
     let lone = a.join("lone.safetensors");
     std::fs::copy(a.join("checkpoints/agent001.safetensors"), &lone).unwrap();

@@ -31,6 +31,8 @@ pub fn eval_with_acmi(a: &EvalArgs) -> Result<String, Error> {
     let mut inner = a.clone();
     inner.out = Some(out.clone());
     inner.acmi = None;
+    // A temporary directory is ours to replace.
+    inner.overwrite |= temp.is_some();
     let text = super::train::eval(&inner);
     let written = text.and_then(|text| {
         let side_path = a.checkpoint.with_extension("json");

@@ -56,6 +56,9 @@ pub fn run_with(a: &TrainArgs, adapter: &crate::cli::AdapterArgs) -> Result<Stri
     let progress = crate::train::progress::ProgressMode::parse(&a.progress)?;
     let cfg = resolve(a)?;
     let backend = crate::backend::from_flags(Some(&cfg.backend), "auto", adapter.name.as_deref(), !a.quiet)?;
+    if let Some(o) = &a.out {
+        crate::train::out_dir::prepare(o, a.overwrite)?;
+    }
     let report = crate::train::run::Reporting { quiet: a.quiet || a.json, progress, tensorboard: a.tensorboard };
     let summary = crate::train::run::train_with(cfg, a.out.as_deref(), &report, &backend)?;
     let json = serde_json::to_string_pretty(&summary).unwrap_or_default();
@@ -119,7 +122,7 @@ fn eval_on(a: &EvalArgs, backend: &crate::backend::Backend) -> Result<String, Er
     agent.trials_done = side["trials"].as_u64().unwrap_or(0) as usize;
     let started = std::time::Instant::now();
     if let Some(o) = &a.out {
-        std::fs::create_dir_all(o).map_err(|e| Error::io(o, e))?;
+        crate::train::out_dir::prepare(o, a.overwrite)?;
         let info = crate::train::meta::RunInfo { cfg: &setup.cfg, backend, member: None, resumed_from_trial: None };
         crate::train::meta::RunMeta::start(&info).write(o)?;
     }

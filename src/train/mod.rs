@@ -10,6 +10,7 @@ pub mod eval;
 pub mod imitate;
 pub mod meta;
 pub mod metrics;
+pub mod out_dir;
 pub mod params_json;
 pub mod progress;
 pub mod run;
