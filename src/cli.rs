@@ -9,6 +9,9 @@ use std::path::PathBuf;
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+    /// Messages on stderr as plain lines or as JSON lines ({ts, level, msg}) for log collectors.
+    #[arg(long, global = true, default_value = "text", value_parser = ["text", "json"], env = "FTMA_LOG_FORMAT")]
+    pub log_format: String,
 }
 
 #[derive(Debug, Subcommand)]

@@ -10,6 +10,7 @@ pub mod cli;
 pub mod commands;
 pub mod error;
 pub mod fdm;
+pub mod log;
 pub mod report;
 pub mod rng;
 pub mod sweep;

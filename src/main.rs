@@ -9,6 +9,7 @@ use std::process::ExitCode;
 fn main() -> ExitCode {
     quiet_headless_vulkan_device_select();
     let cli = Cli::parse();
+    ftma::log::set_json(cli.log_format == "json");
     let result = match &cli.command {
         Command::Trim(a) => commands::trim::run(a),
         Command::Fly { args, device } => commands::fly::run_device(args, device),
@@ -47,7 +48,11 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("error: {e}");
+            if ftma::log::json() {
+                ftma::log::error(e.to_string());
+            } else {
+                eprintln!("error: {e}");
+            }
             ExitCode::from(e.exit_code())
         }
     }

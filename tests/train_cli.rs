@@ -145,6 +145,32 @@ fn tensorboard_scalars_are_the_metrics_population_statistics() {
 }
 
 #[test]
+fn json_logs_are_one_object_per_line() {
+    if common::jsbsim_root_or_skip("json_logs_are_one_object_per_line").is_none() {
+        return;
+    }
+    let smoke = common::repo().join("configs/smoke.toml");
+    let o = Command::new(FTMA)
+        .args(["--log-format", "json", "train", "--config", smoke.to_str().unwrap(), "--backend", "cpu", "--progress", "bar"])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    let lines: Vec<serde_json::Value> = stderr.lines().map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("{l}: {e}"))).collect();
+    assert!(lines.iter().all(|l| l["ts"].as_str().is_some_and(|t| t.ends_with('Z')) && l["msg"].is_string()), "{stderr}");
+    // Progress comes as lines, never refreshed in place, even when a bar is asked for.
+    assert!(lines.iter().any(|l| l["level"] == "progress" && l["msg"].as_str().unwrap().starts_with("trial 6/6")), "{stderr}");
+    assert!(!stderr.contains('\r'));
+    // An error is a JSON line too, with its exit code kept (the environment variable works
+    // as the flag does).
+    let o = Command::new(FTMA).args(["train", "--set", "learning.lamda=1"]).env("FTMA_LOG_FORMAT", "json").output().unwrap();
+    assert_eq!(o.status.code(), Some(3));
+    let e: serde_json::Value = serde_json::from_str(String::from_utf8_lossy(&o.stderr).trim()).unwrap();
+    assert_eq!(e["level"], "error");
+    assert!(e["msg"].as_str().unwrap().contains("lamda"));
+}
+
+#[test]
 fn smoke_run_writes_everything_and_is_deterministic() {
     if common::jsbsim_root_or_skip("smoke_run_writes_everything_and_is_deterministic").is_none() {
         return;

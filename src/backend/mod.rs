@@ -116,7 +116,7 @@ pub fn name_matches(name: &str, wanted: &str) -> bool {
 pub fn select(choice: BackendChoice, adapter: Option<&str>, log: bool) -> Result<Backend, Error> {
     let say = |s: String| {
         if log {
-            eprintln!("{s}");
+            crate::log::info(s);
         }
     };
     match choice {

@@ -64,7 +64,7 @@ pub fn eval_with_acmi(a: &EvalArgs) -> Result<String, Error> {
             std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
         }
         std::fs::write(acmi_path, body).map_err(|e| Error::io(acmi_path, e))?;
-        eprintln!("wrote {} ({} object(s))", acmi_path.display(), tracks.len());
+        crate::log::info(format!("wrote {} ({} object(s))", acmi_path.display(), tracks.len()));
         Ok(text)
     });
     if let Some(t) = temp {

@@ -49,7 +49,7 @@ pub fn run(what: &SweepCommand) -> Result<(String, Status), Error> {
                 signal_hook::flag::register(sig, stop.clone()).map_err(fail)?;
             }
             if !a.quiet {
-                eprintln!("shard {}/{} from {}", sh.index, sh.count, sh.source);
+                crate::log::info(format!("shard {}/{} from {}", sh.index, sh.count, sh.source));
             }
             if let Some(b) = budget {
                 crate::sweep::time_budget::arm(b, stop.clone());

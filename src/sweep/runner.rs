@@ -245,7 +245,7 @@ fn load_state(dir: &Path, m: &Member, quiet: bool) -> Option<State> {
     }
     let warn = |why: &str| {
         if !quiet {
-            eprintln!("member {}: {}: {why}; starting it afresh", m.id, p.display());
+            crate::log::warn(format!("member {}: {}: {why}; starting it afresh", m.id, p.display()));
         }
     };
     let (net, ages, meta) = match checkpoint::load_agent(&p) {
@@ -319,7 +319,7 @@ fn load_es_state(dir: &Path, m: &Member, quiet: bool) -> Option<(Resume, Vec<Str
     }
     let warn = |why: &str| {
         if !quiet {
-            eprintln!("member {}: {}: {why}; starting its search afresh", m.id, p.display());
+            crate::log::warn(format!("member {}: {}: {why}; starting its search afresh", m.id, p.display()));
         }
     };
     let (net, _, meta) = checkpoint::load_agent(&p).map_err(|e| warn(&e.to_string())).ok()?;
@@ -456,7 +456,7 @@ pub fn run(plan: &Plan, out: &Path, opts: &RunOptions) -> Result<RunReport, Erro
     let started = std::time::Instant::now();
     let say = |s: String| {
         if !opts.quiet {
-            eprintln!("{s}");
+            crate::log::info(s);
         }
     };
     std::fs::create_dir_all(out.join("members")).map_err(|e| Error::io(out.join("members"), e))?;
@@ -627,7 +627,13 @@ fn run_batch(
         }
         if opts.progress && ((trial + 1).is_multiple_of(every) || trial + 1 == trials) {
             let acc = median(&rows.iter().filter_map(|r| r.last()).map(|r| r[0].accuracy).collect::<Vec<_>>());
-            eprintln!("  trial {}/{}  accuracy(median) {:.3}  {:.1}s", trial + 1, trials, acc, t0.elapsed().as_secs_f64());
+            crate::log::progress(format!(
+                "  trial {}/{}  accuracy(median) {:.3}  {:.1}s",
+                trial + 1,
+                trials,
+                acc,
+                t0.elapsed().as_secs_f64()
+            ));
         }
         let stop = opts.stop.load(Ordering::SeqCst);
         // Periodically, and after the last trial (so a kill during the evaluations loses no
@@ -642,7 +648,11 @@ fn run_batch(
                     meta::finish(d, "interrupted", t0.elapsed().as_secs_f64())?;
                 }
                 if !opts.quiet {
-                    eprintln!("stopped after trial {}: state of {} member(s) saved; rerun to continue", trial + 1, members.len());
+                    crate::log::warn(format!(
+                        "stopped after trial {}: state of {} member(s) saved; rerun to continue",
+                        trial + 1,
+                        members.len()
+                    ));
                 }
                 return Ok(BatchOutcome::Stopped { finished: 0, saved: members.len() });
             }
@@ -688,7 +698,11 @@ fn run_batch(
     }
     if finished < members.len() {
         if !opts.quiet {
-            eprintln!("stopped during evaluation: {} member(s) complete, {} saved trained for a rerun", finished, members.len() - finished);
+            crate::log::warn(format!(
+                "stopped during evaluation: {} member(s) complete, {} saved trained for a rerun",
+                finished,
+                members.len() - finished
+            ));
         }
         return Ok(BatchOutcome::Stopped { finished, saved: members.len() - finished });
     }
@@ -741,7 +755,12 @@ fn run_es_member(
     if rows.len() < cfg.trials {
         meta::finish(&dir, "interrupted", t0.elapsed().as_secs_f64())?;
         if !opts.quiet {
-            eprintln!("stopped after generation {} of {}: search of member {} saved; rerun to continue", rows.len(), cfg.trials, m.id);
+            crate::log::warn(format!(
+                "stopped after generation {} of {}: search of member {} saved; rerun to continue",
+                rows.len(),
+                cfg.trials,
+                m.id
+            ));
         }
         return Ok(BatchOutcome::Stopped { finished: 0, saved: 1 });
     }

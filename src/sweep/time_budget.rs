@@ -77,7 +77,7 @@ pub fn arm(budget: Duration, stop: Arc<AtomicBool>) {
     std::thread::spawn(move || {
         std::thread::sleep(budget);
         if !stop.swap(true, Ordering::SeqCst) {
-            eprintln!("time budget of {:.0} s reached: stopping after the current trial", budget.as_secs_f64());
+            crate::log::warn(format!("time budget of {:.0} s reached: stopping after the current trial", budget.as_secs_f64()));
         }
     });
 }

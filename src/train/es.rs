@@ -174,14 +174,14 @@ fn imitate_teacher(
             data[i / n].extend(labelled);
         }
         if !quiet {
-            eprintln!(
+            crate::log::progress(format!(
                 "imitation round {}/{}: agreement with the controller on own flights (median) {:.3}, captured {}/{}",
                 round + 1,
                 es.imitate_rounds,
                 crate::train::metrics::median(&agree),
                 captured,
                 flights.len()
-            );
+            ));
         }
     }
     for s in searches.iter_mut() {
@@ -399,7 +399,7 @@ pub fn train(
             .collect();
         if !quiet && (gen + 1) % (cfg.trials / 20).max(1) == 0 {
             let med = |f: &dyn Fn(&TrialMetrics) -> f64| crate::train::metrics::median(&rows.iter().map(f).collect::<Vec<_>>());
-            eprintln!(
+            crate::log::progress(format!(
                 "es generation {}/{}: centre return (median) {:.3}, final |dH| {:.0} ft, |dM| {:.4}, {:.0}s",
                 gen + 1,
                 cfg.trials,
@@ -407,7 +407,7 @@ pub fn train(
                 med(&|m| m.final_abs_dh_ft),
                 med(&|m| m.final_abs_dmach),
                 started.elapsed().as_secs_f64()
-            );
+            ));
         }
         let snapshot = EsSnapshot {
             generations: gen + 1,

@@ -31,9 +31,10 @@ impl ProgressMode {
         }
     }
 
-    /// `Auto` made concrete for this process's stderr.
+    /// `Auto` made concrete for this process's stderr (JSON logs: never a refreshed line).
     pub fn resolve(self) -> Self {
         match self {
+            ProgressMode::Bar | ProgressMode::Auto if crate::log::json() => ProgressMode::Lines,
             ProgressMode::Auto if std::io::stderr().is_terminal() => ProgressMode::Bar,
             ProgressMode::Auto => ProgressMode::Lines,
             other => other,
@@ -92,7 +93,7 @@ impl Progress {
                 eprintln!();
             }
         } else {
-            eprintln!("{line}");
+            crate::log::progress(line);
         }
     }
 }

@@ -198,7 +198,7 @@ fn train_into(
     let setup = Setup::new(cfg)?;
     let cfg = &setup.cfg;
     if !quiet {
-        eprintln!(
+        crate::log::info(format!(
             "ftma train: {} agent(s) × {} trial(s) on {} ({}); reward scale {:.3e}, terminal value {:.3}",
             cfg.agents,
             cfg.trials,
@@ -206,7 +206,7 @@ fn train_into(
             backend.describe(),
             setup.reward_scale,
             setup.terminal_value
-        );
+        ));
     }
     let mut agents: Vec<Agent> = (0..cfg.agents).map(|i| Agent::new(i, &setup)).collect();
     let mut batch = Batch::new(setup.model.clone(), cfg.agents);
@@ -248,7 +248,9 @@ fn train_into(
         };
         for r in &rows {
             if r.q_positive && !alarmed[r.agent] && !quiet {
-                eprintln!("\nalarm: agent {} trial {}: Q turned positive (max |Q| {:.3}) although every reward is negative: the critic is diverging", r.agent, trial, r.q_abs_max);
+                // (A newline first ends a progress line refreshed in place.)
+                let lead = if crate::log::json() { "" } else { "\n" };
+                crate::log::warn(format!("{lead}alarm: agent {} trial {}: Q turned positive (max |Q| {:.3}) although every reward is negative: the critic is diverging", r.agent, trial, r.q_abs_max));
                 alarmed[r.agent] = true;
             }
         }

@@ -1,0 +1,48 @@
+//! Messages on stderr (stdout carries results only): plain lines, or with
+//! `--log-format json` (or `FTMA_LOG_FORMAT=json`) one JSON object per line,
+//! `{"ts": "<UTC RFC 3339>", "level": "info|warn|error|progress", "msg": "..."}`, for log
+//! collectors on clusters. Progress then comes as `progress` lines, never refreshed in place.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+static JSON: AtomicBool = AtomicBool::new(false);
+
+/// Switches JSON lines on or off (set once by the binary from `--log-format`).
+pub fn set_json(on: bool) {
+    JSON.store(on, Ordering::Relaxed);
+}
+
+/// Whether messages are JSON lines.
+pub fn json() -> bool {
+    JSON.load(Ordering::Relaxed)
+}
+
+/// Writes one message at `level`.
+pub fn emit(level: &str, msg: &str) {
+    if json() {
+        let line = serde_json::json!({"ts": crate::train::meta::utc_now(), "level": level, "msg": msg});
+        eprintln!("{line}");
+    } else {
+        eprintln!("{msg}");
+    }
+}
+
+/// An informational message.
+pub fn info(msg: impl AsRef<str>) {
+    emit("info", msg.as_ref());
+}
+
+/// A warning (the run goes on).
+pub fn warn(msg: impl AsRef<str>) {
+    emit("warn", msg.as_ref());
+}
+
+/// An error that ends the command.
+pub fn error(msg: impl AsRef<str>) {
+    emit("error", msg.as_ref());
+}
+
+/// A progress line.
+pub fn progress(msg: impl AsRef<str>) {
+    emit("progress", msg.as_ref());
+}
