@@ -46,6 +46,8 @@ spec:
           env:
             - name: FTMA_SHARDS
               value: "8"                       # = completions
+            - name: FTMA_LOG_FORMAT
+              value: json                      # one JSON object per log line, for the cluster's log collector
           resources:
             requests: { cpu: "4", memory: 2Gi }
             limits: { cpu: "4", memory: 4Gi }
