@@ -24,6 +24,9 @@ pub struct TrainBench {
     pub learn_s: f64,
     pub replay_s: f64,
     pub ga_s: f64,
+    /// Learning time over rollout time: at most 1 means the learner keeps up with the
+    /// rollout (replay and GA per trial no slower than flying it).
+    pub learn_over_rollout: f64,
     pub agent_trials_per_second: f64,
     /// Decisions flown per second (each is 12 FDM frames by default).
     pub decisions_per_second: f64,
@@ -80,6 +83,7 @@ fn measure(cfg: &TrainConfig, agents: usize, trials: usize, threads: usize, back
             learn_s: sum.learn_s,
             replay_s: sum.replay_s,
             ga_s: sum.ga_s,
+            learn_over_rollout: sum.learn_s / sum.rollout_s.max(1e-12),
             agent_trials_per_second: (agents * trials) as f64 / wall_s,
             decisions_per_second: sum.decisions as f64 / wall_s,
             frames_per_second: (sum.decisions * frames) as f64 / wall_s,
@@ -124,7 +128,7 @@ fn run_on(a: &BenchTrainArgs, backends: &[Backend]) -> Result<String, Error> {
         None
     };
     let mut pops = Vec::new();
-    lines.push("backend  agents  agent-trials/s  frames/s     rollout s  transfer s  replay s  ga s   steps/trial".into());
+    lines.push("backend  agents  agent-trials/s  frames/s     rollout s  transfer s  replay s  ga s   learn/rollout  steps/trial".into());
     for b in backends {
         for &n in &a.agents {
             if n == 0 {
@@ -132,7 +136,7 @@ fn run_on(a: &BenchTrainArgs, backends: &[Backend]) -> Result<String, Error> {
             }
             let r = measure(&cfg, n, a.trials, threads, b)?;
             lines.push(format!(
-                "{:<7}  {:>6}  {:>14.1}  {:>11.0}  {:>9.2}  {:>10.3}  {:>8.2}  {:>5.2}  {:>11.0}",
+                "{:<7}  {:>6}  {:>14.1}  {:>11.0}  {:>9.2}  {:>10.3}  {:>8.2}  {:>5.2}  {:>13.3}  {:>11.0}",
                 r.backend,
                 r.agents,
                 r.agent_trials_per_second,
@@ -141,6 +145,7 @@ fn run_on(a: &BenchTrainArgs, backends: &[Backend]) -> Result<String, Error> {
                 r.transfer_s,
                 r.replay_s,
                 r.ga_s,
+                r.learn_over_rollout,
                 r.mean_steps_per_trial
             ));
             pops.push(r);
