@@ -55,7 +55,7 @@ pub enum Command {
         #[command(subcommand)]
         what: AircraftCommand,
     },
-    /// Hyperparameter sweeps: plan, run (sharded, resumable), collect.
+    /// Hyperparameter sweeps: plan, run (sharded, resumable), status, collect.
     Sweep {
         #[command(subcommand)]
         what: SweepCommand,
