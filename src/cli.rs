@@ -176,8 +176,8 @@ pub struct SweepRunArgs {
     pub quiet: bool,
     /// Per-batch progress lines on stderr: auto, bar and lines show them (plain lines: a
     /// sweep's log is usually a file), never hides them.
-    #[arg(long, default_value = "auto", value_parser = ["auto", "bar", "lines", "never"])]
-    pub progress: String,
+    #[arg(long, value_enum, default_value_t = crate::train::progress::ProgressMode::Auto)]
+    pub progress: crate::train::progress::ProgressMode,
     /// TensorBoard scalars in every member's directory (`tensorboard --logdir OUT/members`
     /// shows the members side by side).
     #[arg(long)]
@@ -257,8 +257,8 @@ pub struct TrainArgs {
     pub quiet: bool,
     /// Progress on stderr: auto (a refreshed line on a terminal, plain lines every 5%
     /// otherwise), bar, lines or never.
-    #[arg(long, default_value = "auto", value_parser = ["auto", "bar", "lines", "never"])]
-    pub progress: String,
+    #[arg(long, value_enum, default_value_t = crate::train::progress::ProgressMode::Auto)]
+    pub progress: crate::train::progress::ProgressMode,
     /// Also write TensorBoard scalars (population statistics per trial, then the evaluation)
     /// to OUT/events.out.tfevents.* (needs --out).
     #[arg(long, requires = "out")]

@@ -6,6 +6,8 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 
 static JSON: AtomicBool = AtomicBool::new(false);
+/// Whether a progress line refreshed in place is open (no newline after it yet).
+static BAR_OPEN: AtomicBool = AtomicBool::new(false);
 
 /// Switches JSON lines on or off (set once by the binary from `--log-format`).
 pub fn set_json(on: bool) {
@@ -17,13 +19,33 @@ pub fn json() -> bool {
     JSON.load(Ordering::Relaxed)
 }
 
-/// Writes one message at `level`.
+/// Writes one message at `level` (in text, on a line of its own: an open progress line is
+/// ended first; errors read `error: ...`).
 pub fn emit(level: &str, msg: &str) {
     if json() {
         let line = serde_json::json!({"ts": crate::train::meta::utc_now(), "level": level, "msg": msg});
         eprintln!("{line}");
     } else {
-        eprintln!("{msg}");
+        end_bar();
+        if level == "error" {
+            eprintln!("error: {msg}");
+        } else {
+            eprintln!("{msg}");
+        }
+    }
+}
+
+/// Rewrites the progress line in place (a terminal's progress bar; JSON logs use
+/// [`progress`] instead).
+pub fn bar(line: &str) {
+    eprint!("\r{line}\x1b[K");
+    BAR_OPEN.store(true, Ordering::Relaxed);
+}
+
+/// Ends an open progress line with a newline (nothing when none is open).
+pub fn end_bar() {
+    if BAR_OPEN.swap(false, Ordering::Relaxed) {
+        eprintln!();
     }
 }
 

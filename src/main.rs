@@ -48,11 +48,7 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            if ftma::log::json() {
-                ftma::log::error(e.to_string());
-            } else {
-                eprintln!("error: {e}");
-            }
+            ftma::log::error(e.to_string());
             ExitCode::from(e.exit_code())
         }
     }

@@ -340,6 +340,24 @@ fn bad_specs_fail_before_anything_runs_and_name_the_key() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// A sweep of 2 λ × 2 seeds over configs/smoke.toml lengthened to `trials` trials, written
+/// into `d` (base.toml and sweep.toml); returns the spec's path.
+fn lambda_sweep(d: &Path, trials: usize) -> PathBuf {
+    let base = std::fs::read_to_string(smoke()).unwrap().replace("trials = 6", &format!("trials = {trials}"));
+    std::fs::write(d.join("base.toml"), base).unwrap();
+    let s = d.join("sweep.toml");
+    std::fs::write(&s, "base = \"base.toml\"\nrepeats = 2\nseed = 11\n[parameters]\n\"learning.lambda\" = { values = [0.5, 0.9] }\n")
+        .unwrap();
+    s
+}
+
+/// How many members of the sweep in `out` have a saved in-progress state.
+fn saved_states(out: &Path) -> usize {
+    std::fs::read_dir(out.join("members"))
+        .map(|r| r.filter_map(|e| e.ok()).filter(|e| e.path().join("state.safetensors").exists()).count())
+        .unwrap_or(0)
+}
+
 /// Every member's directory that has a result.json.
 fn complete(out: &Path) -> usize {
     std::fs::read_dir(out.join("members"))
@@ -447,11 +465,7 @@ fn sigterm_saves_state_exits_75_and_the_rerun_continues() {
     }
     let d = tmp("term");
     // Longer training (40 trials), so the signal lands mid-training.
-    let base = d.join("base.toml");
-    std::fs::write(&base, std::fs::read_to_string(smoke()).unwrap().replace("trials = 6", "trials = 40")).unwrap();
-    let body = "base = \"base.toml\"\nrepeats = 2\nseed = 11\n[parameters]\n\"learning.lambda\" = { values = [0.5, 0.9] }\n";
-    let s = d.join("term.toml");
-    std::fs::write(&s, body).unwrap();
+    let s = lambda_sweep(&d, 40);
     let a = d.join("a");
     let o = sweep_run(&s, &a, &[]).wait_with_output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -471,11 +485,7 @@ fn sigterm_saves_state_exits_75_and_the_rerun_continues() {
     assert!(st.success());
     let o = child.wait_with_output().unwrap();
     assert_eq!(o.status.code(), Some(75), "interrupted: exit 75; {}", String::from_utf8_lossy(&o.stderr));
-    let states = std::fs::read_dir(b.join("members"))
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .filter(|e| e.path().join("state.safetensors").exists())
-        .count();
+    let states = saved_states(&b);
     assert!(states >= 1, "the in-progress members' state was saved");
     let statuses = |dir: &Path| -> Vec<String> {
         member_files(dir, "meta.json")
@@ -507,11 +517,7 @@ fn sigterm_saves_state_exits_75_and_the_rerun_continues() {
     assert!(report["resumed"].as_u64().unwrap() >= 1, "{report}");
     assert_eq!(results(&b), results(&a), "stop + continue equals the uninterrupted run");
     assert_eq!(member_files(&b, "metrics.jsonl"), member_files(&a, "metrics.jsonl"));
-    let left = std::fs::read_dir(b.join("members"))
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .filter(|e| e.path().join("state.safetensors").exists())
-        .count();
+    let left = saved_states(&b);
     assert_eq!(left, 0, "no state is left once complete");
     let done = statuses(&b);
     assert!(done.len() == 4 && done.iter().all(|s| s == "\"complete\""), "{done:?}");
@@ -531,11 +537,7 @@ fn a_time_budget_stops_like_sigterm_and_bad_budgets_are_usage_errors() {
     }
     let d = tmp("budget");
     // Far more training than the budget allows (400 trials x 4 members).
-    let base = d.join("base.toml");
-    std::fs::write(&base, std::fs::read_to_string(smoke()).unwrap().replace("trials = 6", "trials = 400")).unwrap();
-    let body = "base = \"base.toml\"\nrepeats = 2\nseed = 11\n[parameters]\n\"learning.lambda\" = { values = [0.5, 0.9] }\n";
-    let s = d.join("budget.toml");
-    std::fs::write(&s, body).unwrap();
+    let s = lambda_sweep(&d, 400);
     let out = d.join("out");
     for bad in ["3600", "5x", "0s"] {
         let (code, _, stderr) = run(&["sweep", "run", s.to_str().unwrap(), "--out", out.to_str().unwrap(), "--time-budget", bad]);
@@ -550,11 +552,7 @@ fn a_time_budget_stops_like_sigterm_and_bad_budgets_are_usage_errors() {
     assert!(stderr.contains("time budget"), "{stderr}");
     assert!(t0.elapsed() < Duration::from_secs(30), "stopped soon after the budget: {:?}", t0.elapsed());
     assert_eq!(complete(&out), 0, "the budget ended the run before any member finished");
-    let saved = std::fs::read_dir(out.join("members"))
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .filter(|e| e.path().join("state.safetensors").exists())
-        .count();
+    let saved = saved_states(&out);
     assert!(saved >= 1, "in-progress state saved");
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -47,7 +47,12 @@ pub struct Entry {
 /// Resolves `args` as `ftma train` would and lists every leaf key with its source.
 pub fn entries(args: &ConfigShowArgs) -> Result<(TrainConfig, Vec<Entry>), Error> {
     let (name, text) = crate::commands::train::config_file(&args.layers)?;
-    let cfg = TrainConfig::resolve(Some((&name, &text)), &crate::commands::train::override_sets(&args.layers)?)?;
+    let params = match &args.layers.params_json {
+        Some(p) => crate::train::params_json::sets(p)?,
+        None => vec![],
+    };
+    // The same order as `ftma train`: the file, then --params-json, then --set.
+    let cfg = TrainConfig::resolve(Some((&name, &text)), &[params.clone(), args.layers.set.clone()].concat())?;
     // The embedded file lists exactly the built-in defaults, so without --config every key
     // not set by --set is a default.
     let file_value: toml::Value = match &args.layers.config {
@@ -60,11 +65,7 @@ pub fn entries(args: &ConfigShowArgs) -> Result<(TrainConfig, Vec<Entry>), Error
     let paths = |sets: &[String]| -> Vec<Vec<String>> {
         sets.iter().filter_map(|s| s.split_once('=')).map(|(k, _)| k.trim().split('.').map(str::to_string).collect()).collect()
     };
-    let set_paths = paths(&args.layers.set);
-    let params_paths = match &args.layers.params_json {
-        Some(p) => paths(&crate::train::params_json::sets(p)?),
-        None => vec![],
-    };
+    let (set_paths, params_paths) = (paths(&args.layers.set), paths(&params));
     let entries = leaves
         .into_iter()
         .map(|(path, value)| {
@@ -72,7 +73,7 @@ pub fn entries(args: &ConfigShowArgs) -> Result<(TrainConfig, Vec<Entry>), Error
                 Source::Set
             } else if params_paths.iter().any(|p| path.starts_with(p)) {
                 Source::ParamsJson
-            } else if lookup_covering(&file_value, &path) {
+            } else if lookup(&file_value, &path).is_some() {
                 Source::File(name.clone())
             } else {
                 Source::Default
@@ -141,18 +142,6 @@ fn flatten(v: &toml::Value, path: &mut Vec<String>, out: &mut Vec<(Vec<String>, 
 /// The value at `path` in `v`, if any.
 fn lookup<'a>(v: &'a toml::Value, path: &[String]) -> Option<&'a toml::Value> {
     path.iter().try_fold(v, |cur, k| cur.as_table()?.get(k))
-}
-
-/// Whether `v` sets `path` itself or a leaf above it (a key whose value holds `path`).
-fn lookup_covering(v: &toml::Value, path: &[String]) -> bool {
-    let mut cur = v;
-    for k in path {
-        match cur.as_table().and_then(|t| t.get(k)) {
-            Some(next) => cur = next,
-            None => return false,
-        }
-    }
-    true
 }
 
 /// A dotted TOML key, quoting segments that are not bare keys.

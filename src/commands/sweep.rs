@@ -65,7 +65,7 @@ pub fn run(what: &SweepCommand) -> Result<(String, Status), Error> {
                 checkpoint_every: a.checkpoint_every,
                 max_batch: a.max_batch.unwrap_or(0),
                 quiet: a.quiet,
-                progress: !a.quiet && a.progress != "never",
+                progress: !a.quiet && a.progress.shows(),
                 tensorboard: a.tensorboard,
                 stop,
                 backend,

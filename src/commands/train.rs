@@ -53,13 +53,12 @@ pub fn run(a: &TrainArgs) -> Result<String, Error> {
 
 /// Runs `ftma train` on the backend the config (or `--backend`) names.
 pub fn run_with(a: &TrainArgs, adapter: &crate::cli::AdapterArgs) -> Result<String, Error> {
-    let progress = crate::train::progress::ProgressMode::parse(&a.progress)?;
     let cfg = resolve(a)?;
     let backend = crate::backend::from_flags(Some(&cfg.backend), "auto", adapter.name.as_deref(), !a.quiet)?;
     if let Some(o) = &a.out {
         crate::train::out_dir::prepare(o, a.overwrite)?;
     }
-    let report = crate::train::run::Reporting { quiet: a.quiet || a.json, progress, tensorboard: a.tensorboard };
+    let report = crate::train::run::Reporting { quiet: a.quiet || a.json, progress: a.progress, tensorboard: a.tensorboard };
     let summary = crate::train::run::train_with(cfg, a.out.as_deref(), &report, &backend)?;
     let json = serde_json::to_string_pretty(&summary).unwrap_or_default();
     if a.json {

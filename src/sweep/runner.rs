@@ -21,7 +21,7 @@ use crate::sweep::plan::{member_json, Member, Plan};
 use crate::sweep::shard::Shard;
 use crate::train::checkpoint;
 use crate::train::config::TrainConfig;
-use crate::train::es::{EsSnapshot, Resume, SearchSnapshot};
+use crate::train::es::{EsSnapshot, Resume, SearchSnapshot, SearchState};
 use crate::train::eval::write_trajectory;
 use crate::train::meta;
 use crate::train::metrics::{median, Summary, TrialMetrics, CSV_HEADER};
@@ -211,33 +211,63 @@ impl Metrics {
 #[derive(Debug, Clone)]
 struct State {
     net: crate::agent::network::QNet,
-    ages: Vec<u32>,
-    rng: crate::rng::Pcg32,
     trials_done: usize,
-    q_positive_alarms: usize,
+    /// What the learning rule carries besides the network.
+    learner: Learner,
     rows: Vec<TrialMetrics>,
     /// The metrics lines of those rows, verbatim.
     jsonl: Vec<String>,
     csv: Vec<String>,
 }
 
+/// The learning rule's part of a saved state.
+#[derive(Debug, Clone)]
+enum Learner {
+    /// Q(λ) and the GA: hidden-node ages, the agent's generator, alarms so far.
+    QLambda { ages: Vec<u32>, rng: Pcg32, q_positive_alarms: usize },
+    /// An evolution-strategy search (its centre weights are the network).
+    Es { search: SearchState, start_rng: Pcg32 },
+}
+
 const STATE_FILE: &str = "state.safetensors";
+const Q_STATE_FORMAT: &str = "ftma-sweep-state-1";
+const ES_STATE_FORMAT: &str = "ftma-sweep-es-state-1";
+
+fn json<T: serde::Serialize>(v: &T) -> String {
+    serde_json::to_string(v).unwrap_or_default()
+}
 
 /// Saves an in-progress agent (one file, written atomically).
 fn save_state(dir: &Path, m: &Member, a: &Agent) -> Result<(), Error> {
     let meta = BTreeMap::from([
-        ("format".to_string(), "ftma-sweep-state-1".to_string()),
+        ("format".to_string(), Q_STATE_FORMAT.to_string()),
         ("member".to_string(), m.id.clone()),
         ("agent".to_string(), a.index.to_string()),
         ("trials_done".to_string(), a.trials_done.to_string()),
         ("q_positive_alarms".to_string(), a.q_positive_alarms.to_string()),
-        ("rng".to_string(), serde_json::to_string(&a.rng).unwrap_or_default()),
+        ("rng".to_string(), json(&a.rng)),
     ]);
     checkpoint::save_agent(&dir.join(STATE_FILE), &a.net, &a.ages, &meta)
 }
 
-/// Loads a member's saved state with its metrics rows up to it; None (start afresh) when
-/// there is none or it does not fit.
+/// Saves an evolution-strategy member's search after a generation (one file, atomically).
+fn save_es_state(dir: &Path, m: &Member, snap: &EsSnapshot) -> Result<(), Error> {
+    let s = &snap.searches[0];
+    let meta = BTreeMap::from([
+        ("format".to_string(), ES_STATE_FORMAT.to_string()),
+        ("member".to_string(), m.id.clone()),
+        ("trials_done".to_string(), snap.generations.to_string()),
+        ("adam_m".to_string(), json(&s.state.m)),
+        ("adam_v".to_string(), json(&s.state.v)),
+        ("adam_step".to_string(), s.state.step.to_string()),
+        ("rng".to_string(), json(&s.state.rng)),
+        ("start_rng".to_string(), json(&snap.start_rng)),
+    ]);
+    checkpoint::save_agent(&dir.join(STATE_FILE), &s.net, &vec![0; s.net.hidden], &meta)
+}
+
+/// Loads a member's saved state (either learning rule's) with its metrics rows up to it;
+/// None (start afresh) when there is none or it does not fit.
 fn load_state(dir: &Path, m: &Member, quiet: bool) -> Option<State> {
     let p = dir.join(STATE_FILE);
     if !p.exists() {
@@ -248,29 +278,41 @@ fn load_state(dir: &Path, m: &Member, quiet: bool) -> Option<State> {
             crate::log::warn(format!("member {}: {}: {why}; starting it afresh", m.id, p.display()));
         }
     };
-    let (net, ages, meta) = match checkpoint::load_agent(&p) {
-        Ok(x) => x,
-        Err(e) => {
-            warn(&e.to_string());
-            return None;
-        }
-    };
+    let (net, ages, meta) = checkpoint::load_agent(&p).map_err(|e| warn(&e.to_string())).ok()?;
     let get = |k: &str| meta.get(k).cloned().unwrap_or_default();
-    if get("format") == ES_STATE_FORMAT {
-        // An evolution-strategy member's search: run_es_member reads it.
+    let es = m.cfg.learning.algorithm == "es";
+    let learner = (|| -> Option<Learner> {
+        let rng = serde_json::from_str(&get("rng")).ok()?;
+        Some(match get("format").as_str() {
+            ES_STATE_FORMAT if es => Learner::Es {
+                search: SearchState {
+                    m: serde_json::from_str(&get("adam_m")).ok()?,
+                    v: serde_json::from_str(&get("adam_v")).ok()?,
+                    step: get("adam_step").parse().ok()?,
+                    rng,
+                },
+                start_rng: serde_json::from_str(&get("start_rng")).ok()?,
+            },
+            Q_STATE_FORMAT if !es => Learner::QLambda { ages, rng, q_positive_alarms: get("q_positive_alarms").parse().unwrap_or(0) },
+            _ => return None,
+        })
+    })();
+    let trials_done: Option<usize> = get("trials_done").parse().ok();
+    let (Some(learner), Some(trials_done)) = (learner, trials_done) else {
+        warn("saved state belongs to another configuration");
         return None;
-    }
-    let trials_done: usize = get("trials_done").parse().ok()?;
-    let rng = serde_json::from_str(&get("rng")).ok()?;
+    };
     if get("member") != m.id || trials_done > m.cfg.trials || net.hidden != m.cfg.network.hidden {
         warn("saved state belongs to another configuration");
         return None;
     }
-    let Some((rows, jsonl, csv)) = prior_metrics(dir, m.index, trials_done) else {
+    // A search trains its member as the only agent of a one-agent run: agent 0.
+    let agent = if es { 0 } else { m.index };
+    let Some((rows, jsonl, csv)) = prior_metrics(dir, agent, trials_done) else {
         warn("metrics do not reach the saved trial");
         return None;
     };
-    Some(State { net, ages, rng, trials_done, q_positive_alarms: get("q_positive_alarms").parse().unwrap_or(0), rows, jsonl, csv })
+    Some(State { net, trials_done, learner, rows, jsonl, csv })
 }
 
 /// A member's first `n` training rows (of agent `agent`) from its metrics.csv (exact), with
@@ -287,66 +329,6 @@ fn prior_metrics(dir: &Path, agent: usize, n: usize) -> Option<(Vec<TrialMetrics
         && rows.iter().enumerate().all(|(i, r)| r.trial == i && r.kind == "train" && r.agent == agent)
         && jsonl.iter().all(|l| serde_json::from_str::<serde_json::Value>(l).is_ok());
     ok.then_some((rows, jsonl, csv))
-}
-
-const ES_STATE_FORMAT: &str = "ftma-sweep-es-state-1";
-
-/// Saves an evolution-strategy member's search after a generation (one file, atomically).
-fn save_es_state(dir: &Path, m: &Member, snap: &EsSnapshot) -> Result<(), Error> {
-    let s = &snap.searches[0];
-    fn json<T: serde::Serialize>(v: &T) -> String {
-        serde_json::to_string(v).unwrap_or_default()
-    }
-    let meta = BTreeMap::from([
-        ("format".to_string(), ES_STATE_FORMAT.to_string()),
-        ("member".to_string(), m.id.clone()),
-        ("generations".to_string(), snap.generations.to_string()),
-        ("adam_m".to_string(), json(&s.m)),
-        ("adam_v".to_string(), json(&s.v)),
-        ("adam_step".to_string(), s.step.to_string()),
-        ("rng".to_string(), json(&s.rng)),
-        ("start_rng".to_string(), json(&snap.start_rng)),
-    ]);
-    checkpoint::save_agent(&dir.join(STATE_FILE), &s.net, &vec![0; s.net.hidden], &meta)
-}
-
-/// Loads an evolution-strategy member's saved search with its rows; None (start afresh)
-/// when there is none or it does not fit.
-fn load_es_state(dir: &Path, m: &Member, quiet: bool) -> Option<(Resume, Vec<String>, Vec<String>)> {
-    let p = dir.join(STATE_FILE);
-    if !p.exists() {
-        return None;
-    }
-    let warn = |why: &str| {
-        if !quiet {
-            crate::log::warn(format!("member {}: {}: {why}; starting its search afresh", m.id, p.display()));
-        }
-    };
-    let (net, _, meta) = checkpoint::load_agent(&p).map_err(|e| warn(&e.to_string())).ok()?;
-    let get = |k: &str| meta.get(k).cloned().unwrap_or_default();
-    let parsed = (|| -> Option<EsSnapshot> {
-        let search = SearchSnapshot {
-            net: net.clone(),
-            m: serde_json::from_str(&get("adam_m")).ok()?,
-            v: serde_json::from_str(&get("adam_v")).ok()?,
-            step: get("adam_step").parse().ok()?,
-            rng: serde_json::from_str(&get("rng")).ok()?,
-        };
-        let start_rng: Pcg32 = serde_json::from_str(&get("start_rng")).ok()?;
-        Some(EsSnapshot { generations: get("generations").parse().ok()?, searches: vec![search], start_rng })
-    })();
-    let fits = |s: &EsSnapshot| get("format") == ES_STATE_FORMAT && get("member") == m.id && s.generations <= m.cfg.trials;
-    let Some(snapshot) = parsed.filter(|s| fits(s) && net.hidden == m.cfg.network.hidden) else {
-        warn("saved state belongs to another configuration");
-        return None;
-    };
-    let generations = snapshot.generations;
-    // A search trains its member as the only agent of a one-agent run: agent 0.
-    let Some((rows, jsonl, csv)) = prior_metrics(dir, 0, generations) else {
-        warn("metrics do not reach the saved generation");
-        return None;
-    };
-    Some((Resume { snapshot, rows: rows.into_iter().map(|r| vec![r]).collect() }, jsonl, csv))
 }
 
 /// Whether two members can fly in one batch: [`trainer::compatible`], the same number of
@@ -402,10 +384,10 @@ fn agents_for(setup: &Setup, members: &[&Member], states: &mut [Option<State>]) 
             let mut a = Agent::with_config(m.index, setup, Arc::new(m.cfg.clone()));
             if let Some(s) = st {
                 a.net = s.net.clone();
-                a.ages = s.ages.clone();
-                a.rng = s.rng.clone();
                 a.trials_done = s.trials_done;
-                a.q_positive_alarms = s.q_positive_alarms;
+                if let Learner::QLambda { ages, rng, q_positive_alarms } = &s.learner {
+                    (a.ages, a.rng, a.q_positive_alarms) = (ages.clone(), rng.clone(), *q_positive_alarms);
+                }
             }
             a
         })
@@ -495,8 +477,7 @@ pub fn run(plan: &Plan, out: &Path, opts: &RunOptions) -> Result<RunReport, Erro
             continue;
         }
         let st = load_state(&dir, m, opts.quiet);
-        let es_resumes = m.cfg.learning.algorithm == "es" && load_es_state(&dir, m, true).is_some();
-        if st.is_some() || es_resumes {
+        if st.is_some() {
             report.resumed += 1;
         }
         pending.push((m, st));
@@ -586,7 +567,7 @@ fn run_batch(
     trials: usize,
 ) -> Result<BatchOutcome, Error> {
     if members[0].cfg.learning.algorithm == "es" {
-        return run_es_member(out, members[0], group, setups, opts);
+        return run_es_member(out, members[0], states[0].take(), group, setups, opts);
     }
     let t0 = std::time::Instant::now();
     let dirs: Vec<PathBuf> = members.iter().map(|m| member_dir(out, &m.id)).collect();
@@ -716,6 +697,7 @@ fn run_batch(
 fn run_es_member(
     out: &Path,
     m: &Member,
+    saved: Option<State>,
     group: usize,
     setups: &mut BTreeMap<(usize, u64), Setup>,
     opts: &RunOptions,
@@ -725,12 +707,13 @@ fn run_es_member(
     std::fs::create_dir_all(dir.join("trajectories")).map_err(|e| Error::io(&dir, e))?;
     write_atomic(&dir.join("config.toml"), &m.cfg.to_toml())?;
     write_atomic(&dir.join("member.json"), &serde_json::to_string_pretty(&member_json(m)).unwrap_or_default())?;
-    let saved = load_es_state(&dir, m, opts.quiet);
-    let first = saved.as_ref().map(|(r, _, _)| r.snapshot.generations);
-    write_member_meta(&dir, m, &opts.backend, first.filter(|&g| g > 0))?;
+    write_member_meta(&dir, m, &opts.backend, saved.as_ref().map(|s| s.trials_done).filter(|&g| g > 0))?;
     let (resume, prior_jsonl, prior_csv) = match saved {
-        Some((r, j, c)) => (Some(r), j, c),
-        None => (None, vec![], vec![]),
+        Some(State { net, trials_done, learner: Learner::Es { search, start_rng }, rows, jsonl, csv }) => {
+            let snapshot = EsSnapshot { generations: trials_done, searches: vec![SearchSnapshot { net, state: search }], start_rng };
+            (Some(Resume { snapshot, rows: rows.into_iter().map(|r| vec![r]).collect() }), jsonl, csv)
+        }
+        _ => (None, vec![], vec![]),
     };
     let mut writer = Metrics::create(&dir, &prior_jsonl, &prior_csv, opts.tensorboard)?;
     let mut cfg = m.cfg.clone();

@@ -159,7 +159,7 @@ fn imitate_teacher(
     let n = pool.starts.len();
     for round in 0..es.imitate_rounds {
         searches.par_iter_mut().zip(&data).for_each(|(s, d)| {
-            imitate::fit(&mut s.agent.net, d, &settings, &mut s.rng);
+            imitate::fit(&mut s.agent.net, d, &settings, &mut s.state.rng);
         });
         let agents: Vec<Agent> = searches.iter().map(|s| s.agent.clone()).collect();
         let start_of: Vec<usize> = (0..agents.len() * n).map(|i| i % n).collect();
@@ -229,11 +229,17 @@ pub struct EsSnapshot {
     pub start_rng: Pcg32,
 }
 
-/// One seed's search state: centre weights (in the network), Adam moments and step, noise
-/// generator.
+/// One seed's search after a generation: the centre weights (in the network) and the rest
+/// of its state.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SearchSnapshot {
     pub net: QNet,
+    pub state: SearchState,
+}
+
+/// What a search carries besides its weights: Adam moments and step, noise generator.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SearchState {
     pub m: Vec<f32>,
     pub v: Vec<f32>,
     pub step: i32,
@@ -249,11 +255,9 @@ pub struct Resume {
 /// One seed's search.
 struct Search {
     agent: Agent,
+    /// The centre weights, as [`params`] of the agent's network.
     theta: Vec<f32>,
-    m: Vec<f32>,
-    v: Vec<f32>,
-    step: i32,
-    rng: Pcg32,
+    state: SearchState,
 }
 
 /// Trains every agent (seed) by evolution strategies for `cfg.trials` generations; returns
@@ -280,7 +284,8 @@ pub fn train(
             let agent = Agent::with_config(i, setup, Arc::new(cfg.clone()));
             let theta = params(&agent.net);
             let n = theta.len();
-            Search { agent, theta, m: vec![0.0; n], v: vec![0.0; n], step: 0, rng: Pcg32::new(cfg.seed, 0xe5 + i as u64) }
+            let state = SearchState { m: vec![0.0; n], v: vec![0.0; n], step: 0, rng: Pcg32::new(cfg.seed, 0xe5 + i as u64) };
+            Search { agent, theta, state }
         })
         .collect();
     let n_cand = 2 * es.pairs;
@@ -310,7 +315,7 @@ pub fn train(
                 }
                 s.agent.net = snap.net;
                 s.theta = params(&s.agent.net);
-                (s.m, s.v, s.step, s.rng) = (snap.m, snap.v, snap.step, snap.rng);
+                s.state = snap.state;
                 s.agent.trials_done = r.snapshot.generations;
             }
             start_rng = r.snapshot.start_rng;
@@ -335,7 +340,7 @@ pub fn train(
             let n = s.theta.len();
             let mut eps = Vec::with_capacity(es.pairs);
             for _ in 0..es.pairs {
-                let e: Vec<f32> = (0..n).map(|_| gaussian(&mut s.rng)).collect();
+                let e: Vec<f32> = (0..n).map(|_| gaussian(&mut s.state.rng)).collect();
                 for sign in [1.0f32, -1.0] {
                     let p: Vec<f32> = s.theta.iter().zip(&e).map(|(t, e)| t + sign * es.sigma as f32 * e).collect();
                     let mut a = s.agent.clone();
@@ -373,10 +378,10 @@ pub fn train(
                 }
             }
             let scale = 1.0 / (n_cand as f32 * es.sigma as f32);
-            s.step += 1;
+            s.state.step += 1;
             let (b1, b2, lr) = (0.9f32, 0.999f32, es.learning_rate as f32);
-            let (c1, c2) = (1.0 - b1.powi(s.step), 1.0 - b2.powi(s.step));
-            for (((g, t), m), v) in grad.iter().zip(s.theta.iter_mut()).zip(s.m.iter_mut()).zip(s.v.iter_mut()) {
+            let (c1, c2) = (1.0 - b1.powi(s.state.step), 1.0 - b2.powi(s.state.step));
+            for (((g, t), m), v) in grad.iter().zip(s.theta.iter_mut()).zip(s.state.m.iter_mut()).zip(s.state.v.iter_mut()) {
                 let g = g * scale - es.weight_decay as f32 * *t;
                 *m = b1 * *m + (1.0 - b1) * g;
                 *v = b2 * *v + (1.0 - b2) * g * g;
@@ -411,10 +416,7 @@ pub fn train(
         }
         let snapshot = EsSnapshot {
             generations: gen + 1,
-            searches: searches
-                .iter()
-                .map(|s| SearchSnapshot { net: s.agent.net.clone(), m: s.m.clone(), v: s.v.clone(), step: s.step, rng: s.rng.clone() })
-                .collect(),
+            searches: searches.iter().map(|s| SearchSnapshot { net: s.agent.net.clone(), state: s.state.clone() }).collect(),
             start_rng: start_rng.clone(),
         };
         let go_on = on_generation(gen, &rows, &snapshot);

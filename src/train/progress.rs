@@ -2,12 +2,11 @@
 //! line refreshed in place on a terminal, plain lines every 5% otherwise, so SLURM and CI logs
 //! get no control characters).
 
-use crate::error::Error;
 use crate::train::metrics::{mean, median, TrialMetrics};
 use std::io::IsTerminal;
 
 /// How progress is shown.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum ProgressMode {
     /// `Bar` when stderr is a terminal, else `Lines`.
     Auto,
@@ -20,17 +19,6 @@ pub enum ProgressMode {
 }
 
 impl ProgressMode {
-    /// Parses a `--progress` value; the error names the flag and the choices.
-    pub fn parse(text: &str) -> Result<Self, Error> {
-        match text.trim() {
-            "auto" => Ok(ProgressMode::Auto),
-            "bar" => Ok(ProgressMode::Bar),
-            "lines" => Ok(ProgressMode::Lines),
-            "never" => Ok(ProgressMode::Never),
-            other => Err(Error::Usage(format!("--progress '{other}': expected auto, bar, lines or never"))),
-        }
-    }
-
     /// `Auto` made concrete for this process's stderr (JSON logs: never a refreshed line).
     pub fn resolve(self) -> Self {
         match self {
@@ -88,9 +76,9 @@ impl Progress {
             eta
         );
         if self.mode == ProgressMode::Bar {
-            eprint!("\r{line}\x1b[K");
+            crate::log::bar(&line);
             if trial + 1 == self.total {
-                eprintln!();
+                crate::log::end_bar();
             }
         } else {
             crate::log::progress(line);
@@ -104,11 +92,17 @@ mod tests {
 
     #[test]
     fn progress_values_parse_and_bad_ones_name_the_flag() {
-        assert_eq!(ProgressMode::parse("never").unwrap(), ProgressMode::Never);
-        assert_eq!(ProgressMode::parse("bar").unwrap(), ProgressMode::Bar);
+        use clap::Parser;
+        let progress = |v: &str| match crate::cli::Cli::try_parse_from(["ftma", "train", "--progress", v]) {
+            Ok(crate::cli::Cli { command: crate::cli::Command::Train { args, .. }, .. }) => Ok(args.progress),
+            Ok(_) => unreachable!("parsed as train"),
+            Err(e) => Err(e.to_string()),
+        };
+        assert_eq!(progress("never").unwrap(), ProgressMode::Never);
+        assert_eq!(progress("bar").unwrap(), ProgressMode::Bar);
         assert_eq!(ProgressMode::Lines.resolve(), ProgressMode::Lines);
         assert_ne!(ProgressMode::Auto.resolve(), ProgressMode::Auto);
-        let e = ProgressMode::parse("verbose").unwrap_err().to_string();
+        let e = progress("verbose").unwrap_err();
         assert!(e.contains("--progress") && e.contains("never"), "{e}");
     }
 }

@@ -248,9 +248,7 @@ fn train_into(
         };
         for r in &rows {
             if r.q_positive && !alarmed[r.agent] && !quiet {
-                // (A newline first ends a progress line refreshed in place.)
-                let lead = if crate::log::json() { "" } else { "\n" };
-                crate::log::warn(format!("{lead}alarm: agent {} trial {}: Q turned positive (max |Q| {:.3}) although every reward is negative: the critic is diverging", r.agent, trial, r.q_abs_max));
+                crate::log::warn(format!("alarm: agent {} trial {}: Q turned positive (max |Q| {:.3}) although every reward is negative: the critic is diverging", r.agent, trial, r.q_abs_max));
                 alarmed[r.agent] = true;
             }
         }
