@@ -2,7 +2,7 @@
 //! contents. As in JSBSim, the tanks' contents are those after the previous frame's
 //! Propulsion run, and their parallel-axis terms use the CG of the previous frame.
 
-use crate::fdm::cpu::lane::Lane;
+use crate::fdm::lane::Lane;
 use crate::fdm::ir::{MassBalance, Tank};
 use crate::fdm::props::b;
 

@@ -12,6 +12,7 @@ pub mod forces;
 pub mod ic;
 pub mod ir;
 pub mod jsbsim;
+pub mod lane;
 pub mod mass;
 pub mod props;
 pub mod propulsion;

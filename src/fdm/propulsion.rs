@@ -2,7 +2,7 @@
 //! moments about the CG, then fuel drawn from the feed tanks of the highest priority that
 //! still hold usable fuel.
 
-use crate::fdm::cpu::lane::Lane;
+use crate::fdm::lane::Lane;
 use crate::fdm::eom::cross;
 use crate::fdm::ir::Model;
 use crate::fdm::mass::structural_to_body;

@@ -135,7 +135,7 @@ pub fn copy_state(batch: &mut Batch, inst: usize, now: &Frame, prev: &Frame, pre
     // Rebuild the derived kinematics from the copied state.
     let w = batch.w;
     let (c, i) = (inst / w, inst % w);
-    let mut lane = crate::fdm::cpu::lane::Lane { x: &mut batch.chunks[c].x, w, i };
+    let mut lane = crate::fdm::lane::Lane { x: &mut batch.chunks[c].x, w, i };
     eom::derived(&mut lane);
     Ok(())
 }

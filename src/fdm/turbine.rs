@@ -2,7 +2,7 @@
 //! dynamics by rate-limited seeking, the rpm-squared thrust law, fuel flow, and the three
 //! afterburner methods. Units as JSBSim: lbf, % rpm, pph.
 
-use crate::fdm::cpu::lane::Lane;
+use crate::fdm::lane::Lane;
 use crate::fdm::ir::{Engine, TurbineParams};
 use crate::fdm::props::b;
 

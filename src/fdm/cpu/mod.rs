@@ -1,13 +1,12 @@
 //! The batched CPU executor: N instances of one model, in chunks of up to [`ops::MAX_W`]
 //! lanes stored as structure of arrays, chunks spread over threads.
 
-pub mod lane;
 pub mod ops;
 
 use crate::fdm::atmosphere;
 use crate::fdm::ir::Model;
 use crate::fdm::props::b;
-use lane::for_lanes;
+use crate::fdm::lane::for_lanes;
 use rayon::prelude::*;
 use std::sync::Arc;
 
@@ -82,7 +81,7 @@ impl Batch {
         let threads = if parallel { rayon::current_num_threads().max(1) } else { 1 };
         let w = ops::MAX_W.min(n.max(1).div_ceil(threads).max(1));
         let ns = model.n_slots();
-        // The fixed kernels index slots without bounds checks (see `lane::Lane`).
+        // The fixed kernels index slots without bounds checks (see `fdm::lane::Lane`).
         assert!(ns >= b::COUNT as usize && model.kernel_slots().iter().all(|&s| (s as usize) < ns), "model slot out of range");
         let init = model.initial_state();
         let n_chunks = n.max(1).div_ceil(w);

@@ -1,5 +1,7 @@
-//! One instance's view of a chunk: slot reads and writes for the fixed kernels, which run
-//! per instance (as a WGSL invocation does) over the chunk's lanes.
+//! One instance's view of a chunk of the CPU executor: slot reads and writes for the fixed
+//! per-lane kernels (atmosphere, eom, aux, mass, propulsion, turbine, forces), which run per
+//! instance as a WGSL invocation does. It lives beside the kernels, not in `cpu/`, so the
+//! kernels do not depend on the executor that loops over them.
 
 use crate::fdm::ir::Slot;
 
