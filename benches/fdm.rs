@@ -5,24 +5,14 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use ftma::fdm::cpu::{Batch, Mode};
-use ftma::fdm::ic::{self, InitialCondition, Speed};
-use ftma::fdm::trim::{self, TrimMode};
+use ftma::fdm::ic::{InitialCondition, Speed};
+use ftma::fdm::start::{replicate, start_state, Start};
 use std::sync::Arc;
 
 fn trimmed(n: usize) -> Option<Batch> {
     let model = Arc::new(ftma::fdm::jsbsim::load("f16", None).ok()?);
-    let ic = InitialCondition::new(8000.0, Speed::Mach(0.6));
-    let mut one = Batch::new(model.clone(), 1);
-    ic::initialize(&mut one, &ic);
-    ic::set_running(&mut one);
-    trim::trim(&mut one, 0, &ic, TrimMode::Full).ok()?;
-    one.init_histories();
-    let state = one.lane_state(0);
-    let mut batch = Batch::new(model, n);
-    for i in 0..n {
-        batch.set_lane_state(i, &state);
-    }
-    Some(batch)
+    let state = start_state(&model, &Start::trimmed(InitialCondition::new(8000.0, Speed::Mach(0.6)))).ok()?;
+    Some(replicate(model, &state, n))
 }
 
 fn bench(c: &mut Criterion) {
@@ -33,7 +23,7 @@ fn bench(c: &mut Criterion) {
             eprintln!("fdm bench skipped: no JSBSim aircraft data (set JSBSIM_ROOT or FTMA_PYTHON)");
             return;
         };
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = ftma::host::thread_pool(Some(threads)).expect("a thread pool");
         g.throughput(Throughput::Elements((n * 120) as u64));
         g.bench_with_input(BenchmarkId::new(format!("threads{threads}"), n), &n, |b, _| {
             b.iter(|| pool.install(|| batch.run(120, Mode::RUN)));

@@ -176,8 +176,8 @@ pub struct SweepRunArgs {
     pub quiet: bool,
     /// Per-batch progress lines on stderr: auto, bar and lines show them (plain lines: a
     /// sweep's log is usually a file), never hides them.
-    #[arg(long, value_enum, default_value_t = crate::train::progress::ProgressMode::Auto)]
-    pub progress: crate::train::progress::ProgressMode,
+    #[arg(long, value_enum, default_value_t = crate::log::ProgressMode::Auto)]
+    pub progress: crate::log::ProgressMode,
     /// TensorBoard scalars in every member's directory (`tensorboard --logdir OUT/members`
     /// shows the members side by side).
     #[arg(long)]
@@ -243,9 +243,9 @@ pub struct BenchSweepArgs {
 pub struct TrainArgs {
     #[command(flatten)]
     pub layers: ConfigLayers,
-    /// Executor: auto, cpu or gpu.
-    #[arg(long)]
-    pub backend: Option<String>,
+    /// Executor: auto, cpu or gpu (default: the config's `backend` key).
+    #[arg(long, value_enum)]
+    pub backend: Option<crate::config::BackendChoice>,
     /// Output directory (config.toml, metrics.jsonl/csv, trajectories, checkpoints).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -257,8 +257,8 @@ pub struct TrainArgs {
     pub quiet: bool,
     /// Progress on stderr: auto (a refreshed line on a terminal, plain lines every 5%
     /// otherwise), bar, lines or never.
-    #[arg(long, value_enum, default_value_t = crate::train::progress::ProgressMode::Auto)]
-    pub progress: crate::train::progress::ProgressMode,
+    #[arg(long, value_enum, default_value_t = crate::log::ProgressMode::Auto)]
+    pub progress: crate::log::ProgressMode,
     /// Also write TensorBoard scalars (population statistics per trial, then the evaluation)
     /// to OUT/events.out.tfevents.* (needs --out).
     #[arg(long, requires = "out")]
@@ -294,8 +294,8 @@ pub struct EvalArgs {
 #[derive(Debug, Clone, Default, Args)]
 pub struct DeviceArgs {
     /// Executor: auto (a hardware GPU if there is one, else the CPU), cpu or gpu.
-    #[arg(long)]
-    pub backend: Option<String>,
+    #[arg(long, value_enum)]
+    pub backend: Option<crate::config::BackendChoice>,
     #[command(flatten)]
     pub adapter: AdapterArgs,
 }
@@ -468,4 +468,26 @@ pub struct BenchFdmArgs {
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::log::ProgressMode;
+
+    #[test]
+    fn progress_values_parse_and_bad_ones_name_the_flag() {
+        use clap::Parser;
+        let progress = |v: &str| match Cli::try_parse_from(["ftma", "train", "--progress", v]) {
+            Ok(Cli { command: Command::Train { args, .. }, .. }) => Ok(args.progress),
+            Ok(_) => unreachable!("parsed as train"),
+            Err(e) => Err(e.to_string()),
+        };
+        assert_eq!(progress("never").unwrap(), ProgressMode::Never);
+        assert_eq!(progress("bar").unwrap(), ProgressMode::Bar);
+        assert_eq!(ProgressMode::Lines.resolve(), ProgressMode::Lines);
+        assert_ne!(ProgressMode::Auto.resolve(), ProgressMode::Auto);
+        let e = progress("verbose").unwrap_err();
+        assert!(e.contains("--progress") && e.contains("never"), "{e}");
+    }
 }

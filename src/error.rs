@@ -26,8 +26,11 @@ impl fmt::Display for LoadIssue {
     }
 }
 
-/// Everything that can go wrong in the library.
+/// Everything that can go wrong in the library. Callers may branch on a variant (a bad
+/// configuration key, no GPU adapter, a trim that did not converge); new variants may be
+/// added, so a `match` needs a catch-all arm.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// An aircraft (or engine/system) file could not be loaded; every issue found is listed.
     #[error("{} problem(s) loading {}:\n{}", .issues.len(), .aircraft, list_issues(.issues))]
@@ -66,12 +69,32 @@ pub enum Error {
     /// A bad command-line value or combination.
     #[error("{0}")]
     Usage(String),
-    /// A bad configuration value.
+    /// A bad configuration (a file that does not parse, an unknown key, a bad override).
     #[error("config: {0}")]
     Config(String),
-    /// No GPU adapter (or the GPU backend failed: device, shader, buffer).
+    /// A configuration key with a bad value (out of range, not one of the allowed values).
+    #[error("config: {key}: {message}")]
+    InvalidValue {
+        /// The dotted key, e.g. `learning.lambda`.
+        key: String,
+        /// What is wrong with its value.
+        message: String,
+    },
+    /// No GPU adapter is available (none found, none matches the name asked for, or ftma was
+    /// built without the `gpu` feature): a caller may fall back to the CPU executor.
+    #[error("{0}")]
+    NoAdapter(String),
+    /// The GPU backend failed (device, shader, buffer, a dispatch stopped early).
     #[error("{0}")]
     Gpu(String),
+    /// A value could not be serialised (to JSON or TOML) for `what`.
+    #[error("cannot serialise {what}: {message}")]
+    Serialize {
+        /// What was being written.
+        what: String,
+        /// The serialiser's error.
+        message: String,
+    },
 }
 
 fn list_issues(issues: &[LoadIssue]) -> String {
@@ -83,13 +106,18 @@ impl Error {
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Usage(_) => 2,
-            Error::Config(_) => 3,
+            Error::Config(_) | Error::InvalidValue { .. } => 3,
             Error::Load { .. } | Error::AircraftNotFound(_) => 4,
             Error::Trim(_) => 5,
             Error::Csv { .. } | Error::UnknownProperty(_) => 6,
-            Error::Io { .. } => 1,
-            Error::Gpu(_) => 7,
+            Error::Io { .. } | Error::Serialize { .. } => 1,
+            Error::Gpu(_) | Error::NoAdapter(_) => 7,
         }
+    }
+
+    /// A bad value of configuration key `key`.
+    pub fn invalid(key: &str, message: impl Into<String>) -> Self {
+        Error::InvalidValue { key: key.to_string(), message: message.into() }
     }
 
     /// Wraps an I/O error with the path it concerns.

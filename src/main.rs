@@ -12,14 +12,13 @@ fn main() -> ExitCode {
     ftma::log::set_json(cli.log_format == "json");
     let result = match &cli.command {
         Command::Trim(a) => commands::trim::run(a),
-        Command::Fly { args, device } => commands::fly::run_device(args, device),
-        Command::Train { args, adapter } => commands::train::run_with(args, adapter),
-        Command::Eval { args, .. } if args.acmi.is_some() => commands::plot::eval_with_acmi(args),
-        Command::Eval { args, device } => commands::train::eval_with(args, device),
+        Command::Fly { args, device } => commands::fly::run(args, device),
+        Command::Train { args, adapter } => commands::train::run(args, adapter),
+        Command::Eval { args, device } => commands::plot::eval_with_acmi(args, device),
         Command::Devices { json } => commands::devices::run(*json),
-        Command::Bench { what: BenchCommand::Fdm { args, device } } => commands::bench::run_fdm_with(args, device),
-        Command::Bench { what: BenchCommand::Train { args, device } } => commands::bench_train::run_with(args, device),
-        Command::Bench { what: BenchCommand::Sweep(a) } => commands::sweep::bench(a),
+        Command::Bench { what: BenchCommand::Fdm { args, device } } => commands::bench::run(args, device),
+        Command::Bench { what: BenchCommand::Train { args, device } } => commands::bench_train::run(args, device),
+        Command::Bench { what: BenchCommand::Sweep(a) } => commands::bench_sweep::bench(a),
         Command::Sweep { what } => match commands::sweep::run(what) {
             Ok((text, commands::sweep::Status::Interrupted)) => {
                 let _ = writeln!(std::io::stdout(), "{text}");

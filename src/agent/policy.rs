@@ -1,36 +1,8 @@
-//! Acting: the action tableau (seed paper Table 1) and ε-greedy selection with
-//! counter-based random numbers, so a (seed, agent, trial, step) always draws the same.
+//! Acting on Q-values: greedy and ε-greedy selection with counter-based random numbers, so a
+//! (seed, agent, trial, step) always draws the same on every executor (the actions
+//! themselves are the task's tableau, `task::actions`).
 
 use crate::rng;
-
-/// One action: increments of lateral stick, longitudinal stick, rudder pedal and throttle
-/// (normalised control units; Table 1's 0.5% of full range is 0.01 of the stick's [−1, 1]
-/// and 0.005 of the throttle's [0, 1]).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Action {
-    pub d_lat: f32,
-    pub d_long: f32,
-    pub d_rp: f32,
-    pub d_thr: f32,
-}
-
-/// The seed paper's Table 1: longitudinal stick ±, throttle ±, no-op.
-pub fn table1(stick_step: f32, throttle_step: f32) -> Vec<Action> {
-    let a = |d_long: f32, d_thr: f32| Action { d_lat: 0.0, d_long, d_rp: 0.0, d_thr };
-    vec![a(stick_step, 0.0), a(-stick_step, 0.0), a(0.0, throttle_step), a(0.0, -throttle_step), a(0.0, 0.0)]
-}
-
-/// Table 1 plus lateral stick and rudder rows.
-pub fn full(stick_step: f32, throttle_step: f32) -> Vec<Action> {
-    let mut v = table1(stick_step, throttle_step);
-    let no = v.pop().unwrap();
-    v.push(Action { d_lat: stick_step, ..no });
-    v.push(Action { d_lat: -stick_step, ..no });
-    v.push(Action { d_rp: stick_step, ..no });
-    v.push(Action { d_rp: -stick_step, ..no });
-    v.push(no);
-    v
-}
 
 /// Index of the largest Q-value (first on ties).
 pub fn greedy(q: &[f32]) -> usize {
@@ -67,14 +39,5 @@ mod tests {
         assert!((explored as f64 / n as f64 - 0.1).abs() < 0.01);
         assert_eq!(epsilon_greedy(&q, 0.1, 1, 2, 3, 77), epsilon_greedy(&q, 0.1, 1, 2, 3, 77));
         assert_eq!(epsilon_greedy(&q, 0.0, 1, 2, 3, 77), (1, false));
-    }
-
-    #[test]
-    fn table1_has_five_actions_with_a_noop_last() {
-        let t = table1(0.01, 0.005);
-        assert_eq!(t.len(), 5);
-        assert_eq!(t[4], Action { d_lat: 0.0, d_long: 0.0, d_rp: 0.0, d_thr: 0.0 });
-        assert_eq!(t[0].d_long, 0.01);
-        assert_eq!(t[3].d_thr, -0.005);
     }
 }

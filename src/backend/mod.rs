@@ -1,56 +1,27 @@
-//! Backend choice (`--backend auto|cpu|gpu`, `--adapter NAME` / `WGPU_ADAPTER_NAME`): the
-//! CPU executor (`fdm::cpu`) or the wgpu backend ([`gpu`], behind the default-on cargo
-//! feature `gpu`). `auto` takes a hardware GPU and otherwise the CPU executor, saying which
-//! in one log line; software adapters (lavapipe) are never picked by `auto`, only by `gpu`
-//! or by name. `cpu` never touches wgpu.
+//! The executors and the seam the learner sees them through. [`rollout::Rollout`] flies
+//! trials of a task's [`crate::task::World`] by a read-only view of the pilots and returns
+//! [`history::Episode`]s: the CPU trial loop ([`cpu`]) and the wgpu backend ([`gpu`], behind
+//! the default-on cargo feature `gpu`) implement it, and [`fly`] runs `ftma fly`'s scheduled
+//! frames on either. This module chooses between them (`--backend auto|cpu|gpu`,
+//! `--adapter NAME` / `WGPU_ADAPTER_NAME`): `auto` takes a hardware GPU and otherwise the
+//! CPU executor, saying which in one log line; software adapters (lavapipe) are never picked
+//! by `auto`, only by `gpu` or by name; `cpu` never touches wgpu. No caller outside this
+//! module needs `cfg(feature = "gpu")`.
 
+pub mod adapter;
+pub mod cpu;
+pub mod fly;
 #[cfg(feature = "gpu")]
 pub mod gpu;
+pub mod history;
+pub mod rollout;
+
+pub use crate::config::BackendChoice;
+pub use adapter::{name_matches, AdapterDesc};
+pub use history::{Episode, Step};
+pub use rollout::{Flights, Flown, NetPilot, Pilots, Rollout};
 
 use crate::error::Error;
-
-/// What the user asked for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum BackendChoice {
-    Auto,
-    Cpu,
-    Gpu,
-}
-
-impl BackendChoice {
-    /// Parses "auto", "cpu" or "gpu".
-    pub fn parse(s: &str) -> Result<Self, Error> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "auto" => Ok(BackendChoice::Auto),
-            "cpu" => Ok(BackendChoice::Cpu),
-            "gpu" => Ok(BackendChoice::Gpu),
-            other => Err(Error::Usage(format!("--backend '{other}': expected auto, cpu or gpu"))),
-        }
-    }
-}
-
-/// An adapter as `ftma devices` lists it.
-#[derive(Debug, Clone, Default, PartialEq, Eq, serde::Serialize)]
-pub struct AdapterDesc {
-    pub name: String,
-    /// Graphics API (Vulkan, Metal, Dx12, Gl).
-    pub backend: String,
-    /// DiscreteGpu, IntegratedGpu, VirtualGpu, Cpu (software) or Other.
-    pub device_type: String,
-    pub driver: String,
-    pub driver_info: String,
-    /// PCI bus id (`bus:device.function`, e.g. `0000:01:00.0`) where the driver reports it,
-    /// else empty: ties the adapter to a scheduler's GPU, since Vulkan ignores
-    /// `CUDA_VISIBLE_DEVICES`.
-    pub pci_bus_id: String,
-}
-
-impl AdapterDesc {
-    /// A software rasteriser (lavapipe, WARP, SwiftShader): never picked by `auto`.
-    pub fn is_software(&self) -> bool {
-        self.device_type == "Cpu"
-    }
-}
 
 /// The executor a command runs on.
 #[derive(Clone)]
@@ -94,6 +65,35 @@ impl Backend {
     }
 }
 
+impl Backend {
+    /// The most instances of `model` whose state fits the executor at once (None: no limit
+    /// but memory; a GPU holds every instance's state in one storage buffer).
+    #[cfg_attr(not(feature = "gpu"), allow(unused_variables, reason = "the CPU executor has no limit"))]
+    pub fn max_instances(&self, model: &crate::fdm::ir::Model) -> Option<u64> {
+        let per_instance = (model.n_slots() as u64 * 4).max(1);
+        match self {
+            Backend::Cpu => None,
+            #[cfg(feature = "gpu")]
+            Backend::Gpu(c) => Some(c.limits.max_storage_buffer_binding_size / per_instance),
+        }
+    }
+
+    /// Whether this is the CPU executor.
+    pub fn is_cpu(&self) -> bool {
+        matches!(self, Backend::Cpu)
+    }
+
+    /// The executor's [`Rollout`] (one per command or sweep batch: a GPU rollout keeps its
+    /// compiled batch between calls).
+    pub fn rollout(&self) -> Box<dyn Rollout> {
+        match self {
+            Backend::Cpu => Box::new(cpu::CpuRollout),
+            #[cfg(feature = "gpu")]
+            Backend::Gpu(ctx) => Box::new(gpu::GpuRollout::new(ctx.clone())),
+        }
+    }
+}
+
 /// Every adapter wgpu finds (none when built without the `gpu` feature or without drivers).
 pub fn list_adapters() -> Vec<AdapterDesc> {
     #[cfg(feature = "gpu")]
@@ -104,12 +104,6 @@ pub fn list_adapters() -> Vec<AdapterDesc> {
     {
         Vec::new()
     }
-}
-
-/// Whether an adapter name matches a requested name (case-insensitive substring, as wgpu's
-/// `WGPU_ADAPTER_NAME`).
-pub fn name_matches(name: &str, wanted: &str) -> bool {
-    name.to_lowercase().contains(&wanted.trim().to_lowercase())
 }
 
 /// Chooses the executor. `log` prints the one line saying which and why (stderr).
@@ -124,7 +118,7 @@ pub fn select(choice: BackendChoice, adapter: Option<&str>, log: bool) -> Result
         #[cfg(not(feature = "gpu"))]
         BackendChoice::Gpu => {
             let _ = adapter;
-            Err(Error::Gpu("--backend gpu: no GPU adapter: this ftma was built without the `gpu` feature".into()))
+            Err(Error::NoAdapter("--backend gpu: no GPU adapter: this ftma was built without the `gpu` feature".into()))
         }
         #[cfg(not(feature = "gpu"))]
         BackendChoice::Auto => {
@@ -157,7 +151,7 @@ pub fn select(choice: BackendChoice, adapter: Option<&str>, log: bool) -> Result
                     say(format!("backend auto: CPU executor ({why})"));
                     Ok(Backend::Cpu)
                 }
-                None => Err(Error::Gpu(match (adapter, found.is_empty()) {
+                None => Err(Error::NoAdapter(match (adapter, found.is_empty()) {
                     (_, true) => {
                         "--backend gpu: no GPU adapter found (install a Vulkan driver, e.g. mesa-vulkan-drivers, or use --backend cpu)"
                             .into()
@@ -170,8 +164,8 @@ pub fn select(choice: BackendChoice, adapter: Option<&str>, log: bool) -> Result
     }
 }
 
-/// Resolves the flags of a command: `--backend` (default `default`) and `--adapter`.
-pub fn from_flags(backend: Option<&str>, default: &str, adapter: Option<&str>, log: bool) -> Result<Backend, Error> {
-    let choice = BackendChoice::parse(backend.unwrap_or(default))?;
-    select(choice, adapter.filter(|s| !s.trim().is_empty()), log)
+/// Resolves the flags of a command: `--backend` (else `default`) and `--adapter` (an empty
+/// name counts as none).
+pub fn from_flags(backend: Option<BackendChoice>, default: BackendChoice, adapter: Option<&str>, log: bool) -> Result<Backend, Error> {
+    select(backend.unwrap_or(default), adapter.filter(|s| !s.trim().is_empty()), log)
 }

@@ -1,10 +1,12 @@
-//! `ftma bench fdm`: frames per second of the batched CPU executor, in total and per core.
+//! `ftma bench fdm`: frames per second of the FDM on the CPU executor (in total and per
+//! core, optionally against JSBSim in the same run) or on a GPU.
 
-use crate::cli::BenchFdmArgs;
+use crate::backend::{self, Backend, BackendChoice};
+use crate::cli::{BenchFdmArgs, DeviceArgs};
 use crate::error::Error;
-use crate::fdm::cpu::{Batch, Mode, DT};
-use crate::fdm::ic::{self, InitialCondition, Speed};
-use crate::fdm::trim::{self, TrimMode};
+use crate::fdm::cpu::DT;
+use crate::fdm::ic::{InitialCondition, Speed};
+use crate::fdm::start::{start_state, Start};
 use std::sync::Arc;
 
 /// Result of one FDM benchmark.
@@ -45,161 +47,82 @@ pub fn jsbsim_frames_per_second(aircraft: &str, seconds: f64) -> Result<f64, Err
 
 /// The CPU model name (Linux), for labelling results.
 pub fn cpu_name() -> String {
-    std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| s.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string()))
-        .unwrap_or_else(|| "unknown".into())
+    crate::host::cpu_model().unwrap_or_else(|| "unknown".into())
 }
 
-/// Trims the aircraft at 8,000 ft / Mach 0.6 and flies `instances` copies for `seconds`.
-pub fn measure(aircraft: &str, root: Option<&std::path::Path>, instances: usize, seconds: f64, threads: usize) -> Result<FdmBench, Error> {
-    let model = Arc::new(crate::fdm::jsbsim::load(aircraft, root)?);
-    let ic = InitialCondition::new(8000.0, Speed::Mach(0.6));
-    let mut one = Batch::new(model.clone(), 1);
-    ic::initialize(&mut one, &ic);
-    ic::set_running(&mut one);
-    trim::trim(&mut one, 0, &ic, TrimMode::Full)?;
-    one.init_histories();
-    let state = one.lane_state(0);
-    let mut batch = Batch::new(model, instances);
-    for i in 0..instances {
-        batch.set_lane_state(i, &state);
-    }
-    let frames = (seconds / DT as f64).round() as usize;
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| Error::Usage(e.to_string()))?;
-    let started = std::time::Instant::now();
-    pool.install(|| batch.run(frames, Mode::RUN));
-    let wall_s = started.elapsed().as_secs_f64();
-    let total = (frames * instances) as f64;
-    Ok(FdmBench {
-        aircraft: aircraft.to_string(),
-        instances,
-        threads,
-        frames,
-        wall_s,
-        frames_per_second: total / wall_s,
-        frames_per_second_per_core: total / wall_s / threads as f64,
-        cpu: cpu_name(),
-        jsbsim_frames_per_second: None,
-        ratio_per_core: None,
-        backend: "cpu".into(),
-        adapter: None,
-    })
-}
-
-/// As [`measure`], on a GPU: the trimmed state copied to `instances` lanes, frames run in
-/// dispatches of one simulated second (shader compilation and a warm-up second excluded).
-#[cfg(feature = "gpu")]
-pub fn measure_gpu(
-    ctx: std::sync::Arc<crate::backend::gpu::GpuContext>,
+/// Trims the aircraft at 8,000 ft / Mach 0.6 and flies `instances` copies for `seconds` on
+/// `backend` (`threads` CPU workers; a GPU's shader compilation and warm-up excluded).
+pub fn measure(
+    backend: &Backend,
     aircraft: &str,
     root: Option<&std::path::Path>,
     instances: usize,
     seconds: f64,
+    threads: usize,
 ) -> Result<FdmBench, Error> {
-    use crate::backend::gpu::{codegen::TaskSpec, GpuBatch};
     let model = Arc::new(crate::fdm::jsbsim::load(aircraft, root)?);
-    // The whole state is one storage buffer: say so before allocating it here and there.
-    let need = instances as u64 * model.n_slots() as u64 * 4;
-    let max = ctx.limits.max_storage_buffer_binding_size;
-    if need > max {
+    // A GPU holds the whole state in one storage buffer: say so before allocating it.
+    if let Some(max) = backend.max_instances(&model).filter(|m| instances as u64 > *m) {
+        let need = instances as u64 * model.n_slots() as u64 * 4;
         return Err(Error::Gpu(format!(
-            "--instances {instances}: {} needs {} MiB of state ({} slots per instance), more than the adapter's {} MiB per storage buffer: at most {} instances",
+            "--instances {instances}: {} needs {} MiB of state ({} slots per instance), more than the adapter allows per storage buffer: at most {max} instances",
             model.name,
             need >> 20,
             model.n_slots(),
-            max >> 20,
-            max / (model.n_slots() as u64 * 4)
         )));
     }
-    let ic = InitialCondition::new(8000.0, Speed::Mach(0.6));
-    let mut one = Batch::new(model.clone(), 1);
-    ic::initialize(&mut one, &ic);
-    ic::set_running(&mut one);
-    trim::trim(&mut one, 0, &ic, TrimMode::Full)?;
-    one.init_histories();
-    let state = one.lane_state(0);
-    let mut cpu = Batch::new(model.clone(), instances);
-    for i in 0..instances {
-        cpu.set_lane_state(i, &state);
-    }
-    let mut gpu = GpuBatch::new(ctx.clone(), model, instances, TaskSpec::none())?;
-    gpu.upload(&cpu);
-    gpu.run(120, Mode::RUN)?;
-    gpu.wait()?;
+    let state = start_state(&model, &Start::trimmed(InitialCondition::new(8000.0, Speed::Mach(0.6))))?;
     let frames = (seconds / DT as f64).round() as usize;
-    let started = std::time::Instant::now();
-    let mut done = 0;
-    while done < frames {
-        let k = (frames - done).min(120);
-        gpu.run(k, Mode::RUN)?;
-        done += k;
-    }
-    gpu.wait()?;
-    let wall_s = started.elapsed().as_secs_f64();
+    let wall_s =
+        crate::host::thread_pool(Some(threads))?.install(|| backend::fly::time_frames(backend, model, &state, instances, frames))?;
     let total = (frames * instances) as f64;
+    let cpu = backend.is_cpu();
     Ok(FdmBench {
         aircraft: aircraft.to_string(),
         instances,
-        threads: 0,
+        threads: if cpu { threads } else { 0 },
         frames,
         wall_s,
         frames_per_second: total / wall_s,
-        frames_per_second_per_core: f64::NAN,
+        frames_per_second_per_core: if cpu { total / wall_s / threads as f64 } else { f64::NAN },
         cpu: cpu_name(),
         jsbsim_frames_per_second: None,
         ratio_per_core: None,
-        backend: "gpu".into(),
-        adapter: Some(ctx.desc.clone()),
+        backend: backend.name().into(),
+        adapter: backend.adapter(),
     })
 }
 
 /// Runs `ftma bench fdm` on the backend `--backend` names (default cpu).
-pub fn run_fdm_with(a: &BenchFdmArgs, device: &crate::cli::DeviceArgs) -> Result<String, Error> {
-    let backend = crate::backend::from_flags(device.backend.as_deref(), "cpu", device.adapter.name.as_deref(), !a.json)?;
-    match backend {
-        crate::backend::Backend::Cpu => run_fdm(a),
-        #[cfg(feature = "gpu")]
-        crate::backend::Backend::Gpu(ctx) => {
-            if a.instances == 0 {
-                return Err(Error::Usage("--instances must be at least 1".into()));
-            }
-            let r = measure_gpu(ctx, &a.aircraft, a.jsbsim_root.as_deref(), a.instances, a.seconds)?;
-            if a.json {
-                return serde_json::to_string(&r).map_err(|e| Error::Usage(e.to_string()));
-            }
-            let ad = r.adapter.clone().unwrap_or_default();
-            Ok(format!(
-                "aircraft {}  instances {}  gpu {} ({}, {}, driver {} {})\nftma frames/s {:.0}  ({} frames each, {:.3} s)",
-                r.aircraft,
-                r.instances,
-                ad.name,
-                ad.backend,
-                ad.device_type,
-                ad.driver,
-                ad.driver_info,
-                r.frames_per_second,
-                r.frames,
-                r.wall_s
-            ))
-        }
-    }
-}
-
-/// Runs `ftma bench fdm`.
-pub fn run_fdm(a: &BenchFdmArgs) -> Result<String, Error> {
+pub fn run(a: &BenchFdmArgs, device: &DeviceArgs) -> Result<String, Error> {
     if a.instances == 0 {
         return Err(Error::Usage("--instances must be at least 1".into()));
     }
-    let threads = a.threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
-    let mut r = measure(&a.aircraft, a.jsbsim_root.as_deref(), a.instances, a.seconds, threads)?;
-    if a.jsbsim {
+    let backend = backend::from_flags(device.backend, BackendChoice::Cpu, device.adapter.name.as_deref(), !a.json)?;
+    let threads = a.threads.unwrap_or_else(crate::host::available_threads);
+    let mut r = measure(&backend, &a.aircraft, a.jsbsim_root.as_deref(), a.instances, a.seconds, threads)?;
+    if a.jsbsim && backend.is_cpu() {
         let j = jsbsim_frames_per_second(&a.aircraft, a.seconds)?;
         r.jsbsim_frames_per_second = Some(j);
         r.ratio_per_core = Some(r.frames_per_second_per_core / j);
     }
     if a.json {
-        return serde_json::to_string(&r).map_err(|e| Error::Usage(e.to_string()));
+        return super::json_line(&r);
+    }
+    if let Some(ad) = &r.adapter {
+        return Ok(format!(
+            "aircraft {}  instances {}  gpu {} ({}, {}, driver {} {})\nftma frames/s {:.0}  ({} frames each, {:.3} s)",
+            r.aircraft,
+            r.instances,
+            ad.name,
+            ad.backend,
+            ad.device_type,
+            ad.driver,
+            ad.driver_info,
+            r.frames_per_second,
+            r.frames,
+            r.wall_s
+        ));
     }
     let mut text = format!(
         "aircraft {}  instances {}  threads {}  cpu {}\nftma frames/s {:.0}  per core {:.0}  ({} frames each, {:.3} s)",

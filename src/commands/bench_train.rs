@@ -3,12 +3,13 @@
 //! between the rollout (flying, network forward passes; of it, the history transfer from a
 //! GPU) and learning (Q(λ) replay and GA), on the CPU executor or a GPU (`--backend`).
 
-use crate::backend::Backend;
+use crate::backend::{Backend, BackendChoice, Flights};
 use crate::cli::{BenchTrainArgs, DeviceArgs};
+use crate::config::TrainConfig;
 use crate::error::Error;
-use crate::fdm::cpu::Batch;
-use crate::train::config::TrainConfig;
-use crate::train::trainer::{self, Agent, Setup};
+use crate::train::agent::pilots;
+use crate::train::trial::{train_trial, TrialTiming};
+use crate::train::{Agent, Setup};
 
 /// One measurement.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -40,30 +41,19 @@ fn measure(cfg: &TrainConfig, agents: usize, trials: usize, threads: usize, back
     cfg.agents = agents;
     cfg.trials = trials;
     cfg.eval.perturbed = 0;
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| Error::Usage(e.to_string()))?;
-    pool.install(|| {
+    crate::host::thread_pool(Some(threads))?.install(|| {
         let setup = Setup::new(cfg)?;
         let frames = setup.cfg.frames_per_decision();
         let mut pop: Vec<Agent> = (0..agents).map(|i| Agent::new(i, &setup)).collect();
-        let mut rollout: Option<Box<dyn trainer::Rollout>> = match backend {
-            Backend::Cpu => None,
-            #[cfg(feature = "gpu")]
-            Backend::Gpu(ctx) => Some(Box::new(crate::backend::gpu::GpuRollout::new(ctx.clone()))),
-        };
-        let mut batch = Batch::new(setup.model.clone(), if rollout.is_some() { 1 } else { agents });
-        if let Some(r) = rollout.as_mut() {
+        let mut rollout = backend.rollout();
+        if !backend.is_cpu() {
             // Shader and pipeline compilation are paid once, outside the measurement.
-            let warm: Vec<Agent> = pop.clone();
-            let n = warm.len();
-            r.fly_agents(&setup, &warm, &vec![0; n], &(0..n).collect::<Vec<_>>(), true, 0)?;
+            rollout.fly(&setup.world, &pilots(&pop, true, 0), &Flights::one_each(pop.len()))?;
         }
         let started = std::time::Instant::now();
-        let mut sum = trainer::TrialTiming::default();
+        let mut sum = TrialTiming::default();
         for t in 0..trials {
-            let tm = match rollout.as_mut() {
-                Some(r) => trainer::train_trial_with(&setup, &mut pop, r.as_mut(), t)?.2,
-                None => trainer::train_trial_timed(&setup, &mut pop, &mut batch, t).2,
-            };
+            let tm = train_trial(&setup, &mut pop, rollout.as_mut(), t)?.timing;
             sum.rollout_s += tm.rollout_s;
             sum.transfer_s += tm.transfer_s;
             sum.learn_s += tm.learn_s;
@@ -92,25 +82,13 @@ fn measure(cfg: &TrainConfig, agents: usize, trials: usize, threads: usize, back
     })
 }
 
-/// Runs `ftma bench train` on the CPU executor.
-pub fn run(a: &BenchTrainArgs) -> Result<String, Error> {
-    run_on(a, &[Backend::Cpu])
-}
-
 /// Runs `ftma bench train` on the backend `--backend` names (default cpu); `--backend gpu`
 /// measures the GPU and, for comparison, the CPU executor in the same run.
-pub fn run_with(a: &BenchTrainArgs, device: &DeviceArgs) -> Result<String, Error> {
-    let backend = crate::backend::from_flags(device.backend.as_deref(), "cpu", device.adapter.name.as_deref(), !a.json)?;
-    match backend {
-        Backend::Cpu => run_on(a, &[Backend::Cpu]),
-        #[cfg(feature = "gpu")]
-        gpu @ Backend::Gpu(_) => run_on(a, &[gpu, Backend::Cpu]),
-    }
-}
-
-fn run_on(a: &BenchTrainArgs, backends: &[Backend]) -> Result<String, Error> {
-    let cfg = super::train::resolve_layers(&a.layers, None)?;
-    let threads = a.threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
+pub fn run(a: &BenchTrainArgs, device: &DeviceArgs) -> Result<String, Error> {
+    let backend = crate::backend::from_flags(device.backend, BackendChoice::Cpu, device.adapter.name.as_deref(), !a.json)?;
+    let backends = if backend.is_cpu() { vec![Backend::Cpu] } else { vec![backend, Backend::Cpu] };
+    let cfg = super::config::layers_of(&a.layers).resolve(&[])?;
+    let threads = a.threads.unwrap_or_else(crate::host::available_threads);
     let cpu = super::bench::cpu_name();
     let adapter = backends.iter().find_map(|b| b.adapter());
     let mut lines = vec![format!("aircraft {}  cpu {}  ({} threads available)", cfg.aircraft.name, cpu, threads)];
@@ -129,7 +107,7 @@ fn run_on(a: &BenchTrainArgs, backends: &[Backend]) -> Result<String, Error> {
     };
     let mut pops = Vec::new();
     lines.push("backend  agents  agent-trials/s  frames/s     rollout s  transfer s  replay s  ga s   learn/rollout  steps/trial".into());
-    for b in backends {
+    for b in &backends {
         for &n in &a.agents {
             if n == 0 {
                 return Err(Error::Usage("--agents: population sizes must be at least 1".into()));
@@ -152,8 +130,9 @@ fn run_on(a: &BenchTrainArgs, backends: &[Backend]) -> Result<String, Error> {
         }
     }
     if a.json {
-        return Ok(serde_json::json!({"aircraft": cfg.aircraft.name, "cpu": cpu, "adapter": adapter, "paper_experiment": paper, "populations": pops})
-            .to_string());
+        return super::json_line(
+            &serde_json::json!({"aircraft": cfg.aircraft.name, "cpu": cpu, "adapter": adapter, "paper_experiment": paper, "populations": pops}),
+        );
     }
     Ok(lines.join("\n"))
 }

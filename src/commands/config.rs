@@ -4,90 +4,20 @@
 //! `ftma train --config` on it resolves to the same configuration.
 
 use crate::cli::ConfigShowArgs;
+#[cfg(test)]
+use crate::config::provenance::Entry;
+use crate::config::provenance::{dotted, entries};
+use crate::config::Layers;
 use crate::error::Error;
-use crate::train::config::TrainConfig;
 
-/// Where a key's effective value was set last (file < --params-json < --set).
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Source {
-    /// The built-in default (`TrainConfig::default()`, which configs/default.toml lists).
-    Default,
-    /// The config file named by `--config` (or the embedded configs/default.toml).
-    File(String),
-    /// A key of `--params-json`.
-    ParamsJson,
-    /// A `--set key=value` flag.
-    Set,
-}
-
-impl Source {
-    fn label(&self) -> String {
-        match self {
-            Source::Default => "default".to_string(),
-            Source::File(f) => f.clone(),
-            Source::ParamsJson => "--params-json".to_string(),
-            Source::Set => "--set".to_string(),
-        }
-    }
-}
-
-/// One leaf of the resolved configuration.
-#[derive(Debug, Clone)]
-pub struct Entry {
-    /// Dotted key path, segments unquoted (e.g. `["aircraft", "init_props", "gear/gear-cmd-norm"]`).
-    pub path: Vec<String>,
-    /// Its effective value.
-    pub value: toml::Value,
-    /// Where it was set.
-    pub source: Source,
-    /// The built-in default, when it differs from the effective value (None: equal or no default).
-    pub default: Option<toml::Value>,
-}
-
-/// Resolves `args` as `ftma train` would and lists every leaf key with its source.
-pub fn entries(args: &ConfigShowArgs) -> Result<(TrainConfig, Vec<Entry>), Error> {
-    let (name, text) = crate::commands::train::config_file(&args.layers)?;
-    let params = match &args.layers.params_json {
-        Some(p) => crate::train::params_json::sets(p)?,
-        None => vec![],
-    };
-    // The same order as `ftma train`: the file, then --params-json, then --set.
-    let cfg = TrainConfig::resolve(Some((&name, &text)), &[params.clone(), args.layers.set.clone()].concat())?;
-    // The embedded file lists exactly the built-in defaults, so without --config every key
-    // not set by --set is a default.
-    let file_value: toml::Value = match &args.layers.config {
-        Some(_) => text.parse::<toml::Table>().map(toml::Value::Table).map_err(|e| Error::Config(format!("{name}: {e}")))?,
-        None => toml::Value::Table(toml::Table::new()),
-    };
-    let default_value = to_value(&TrainConfig::default())?;
-    let mut leaves = vec![];
-    flatten(&to_value(&cfg)?, &mut vec![], &mut leaves);
-    let paths = |sets: &[String]| -> Vec<Vec<String>> {
-        sets.iter().filter_map(|s| s.split_once('=')).map(|(k, _)| k.trim().split('.').map(str::to_string).collect()).collect()
-    };
-    let (set_paths, params_paths) = (paths(&args.layers.set), paths(&params));
-    let entries = leaves
-        .into_iter()
-        .map(|(path, value)| {
-            let source = if set_paths.iter().any(|p| path.starts_with(p)) {
-                Source::Set
-            } else if params_paths.iter().any(|p| path.starts_with(p)) {
-                Source::ParamsJson
-            } else if lookup(&file_value, &path).is_some() {
-                Source::File(name.clone())
-            } else {
-                Source::Default
-            };
-            let default = lookup(&default_value, &path).filter(|d| *d != &value).cloned();
-            Entry { path, value, source, default }
-        })
-        .collect();
-    Ok((cfg, entries))
+/// The library's [`Layers`] of the config flags.
+pub fn layers_of(flags: &crate::cli::ConfigLayers) -> Layers {
+    Layers { file: flags.config.clone(), params_json: flags.params_json.clone(), set: flags.set.clone() }
 }
 
 /// Runs `ftma config show`.
 pub fn show(args: &ConfigShowArgs) -> Result<String, Error> {
-    let (_, entries) = entries(args)?;
+    let (_, entries) = entries(&layers_of(&args.layers))?;
     if args.json {
         let rows: Vec<serde_json::Value> = entries
             .iter()
@@ -100,7 +30,7 @@ pub fn show(args: &ConfigShowArgs) -> Result<String, Error> {
                 })
             })
             .collect();
-        return Ok(serde_json::to_string_pretty(&rows).unwrap_or_default());
+        return crate::commands::json_text(&rows);
     }
     let lines: Vec<(String, String)> = entries
         .iter()
@@ -119,43 +49,6 @@ pub fn show(args: &ConfigShowArgs) -> Result<String, Error> {
         out.push_str(&format!("{a:<width$}  {n}\n"));
     }
     Ok(out.trim_end().to_string())
-}
-
-fn to_value(cfg: &TrainConfig) -> Result<toml::Value, Error> {
-    toml::Value::try_from(cfg).map_err(|e| Error::Config(e.to_string()))
-}
-
-/// Leaves of `v` (non-table values, and empty tables) with their paths.
-fn flatten(v: &toml::Value, path: &mut Vec<String>, out: &mut Vec<(Vec<String>, toml::Value)>) {
-    match v.as_table() {
-        Some(t) if !t.is_empty() => {
-            for (k, child) in t {
-                path.push(k.clone());
-                flatten(child, path, out);
-                path.pop();
-            }
-        }
-        _ => out.push((path.clone(), v.clone())),
-    }
-}
-
-/// The value at `path` in `v`, if any.
-fn lookup<'a>(v: &'a toml::Value, path: &[String]) -> Option<&'a toml::Value> {
-    path.iter().try_fold(v, |cur, k| cur.as_table()?.get(k))
-}
-
-/// A dotted TOML key, quoting segments that are not bare keys.
-fn dotted(path: &[String]) -> String {
-    path.iter()
-        .map(|s| {
-            if !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
-                s.clone()
-            } else {
-                inline(&toml::Value::String(s.clone()))
-            }
-        })
-        .collect::<Vec<_>>()
-        .join(".")
 }
 
 /// A value as inline TOML (tables as `{ k = v }`).
@@ -206,6 +99,12 @@ fn float(x: f64) -> String {
 mod tests {
     use super::*;
     use crate::cli::ConfigLayers;
+    use crate::config::provenance::Source;
+    use crate::config::TrainConfig;
+
+    fn entries(a: &ConfigShowArgs) -> Result<(TrainConfig, Vec<Entry>), Error> {
+        crate::config::provenance::entries(&layers_of(&a.layers))
+    }
 
     fn args(config: Option<&str>, set: &[&str]) -> ConfigShowArgs {
         let layers = ConfigLayers { config: config.map(Into::into), params_json: None, set: set.iter().map(|s| s.to_string()).collect() };

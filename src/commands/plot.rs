@@ -1,6 +1,6 @@
 //! `ftma plot` and `ftma eval --acmi`.
 
-use crate::cli::{EvalArgs, PlotArgs};
+use crate::cli::{DeviceArgs, EvalArgs, PlotArgs};
 use crate::error::Error;
 use crate::report::acmi;
 use crate::report::plots::{self, PlotOptions};
@@ -22,10 +22,10 @@ pub fn run(a: &PlotArgs) -> Result<String, Error> {
     Ok(written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join("\n"))
 }
 
-/// Runs `ftma eval` and writes the evaluation flights (and the P-controller baseline's
-/// nominal flight) as a Tacview ACMI file.
-pub fn eval_with_acmi(a: &EvalArgs) -> Result<String, Error> {
-    let Some(acmi_path) = &a.acmi else { return super::train::eval(a) };
+/// Runs `ftma eval` and, with `--acmi`, writes the evaluation flights (and the P-controller
+/// baseline's nominal flight) as a Tacview ACMI file.
+pub fn eval_with_acmi(a: &EvalArgs, device: &DeviceArgs) -> Result<String, Error> {
+    let Some(acmi_path) = &a.acmi else { return super::train::eval(a, device) };
     let temp = a.out.is_none().then(|| std::env::temp_dir().join(format!("ftma-eval-acmi-{}", std::process::id())));
     let out = a.out.clone().or_else(|| temp.clone()).unwrap_or_default();
     let mut inner = a.clone();
@@ -33,7 +33,7 @@ pub fn eval_with_acmi(a: &EvalArgs) -> Result<String, Error> {
     inner.acmi = None;
     // A temporary directory is ours to replace.
     inner.overwrite |= temp.is_some();
-    let text = super::train::eval(&inner);
+    let text = super::train::eval(&inner, device);
     let written = text.and_then(|text| {
         let side_path = a.checkpoint.with_extension("json");
         let side: serde_json::Value =

@@ -1,12 +1,15 @@
-//! Shared set-up: load an aircraft, apply the initial condition and initial properties,
-//! start the engines, and trim, as `ftma trim` and `ftma fly` both do.
+//! The aircraft and start flags of `ftma trim` and `ftma fly` (`--aircraft`, `--altitude-ft`,
+//! `--mach`/`--vc-kts`, `--init-prop`, `--trim`), checked and turned into the library's
+//! [`Start`], then flown to the start by [`crate::fdm::start::start`].
 
 use crate::cli::{AircraftIc, TrimChoice};
 use crate::error::Error;
 use crate::fdm::cpu::Batch;
-use crate::fdm::ic::{self, InitialCondition, Speed};
+use crate::fdm::ic::{InitialCondition, Speed};
+use crate::fdm::inputs::writable_slots;
 use crate::fdm::ir::Model;
-use crate::fdm::trim::{self, TrimMode, TrimResult};
+use crate::fdm::start::Start;
+use crate::fdm::trim::{TrimMode, TrimResult};
 use std::sync::Arc;
 
 /// Loads the aircraft named by the flags.
@@ -54,7 +57,7 @@ pub fn init_props(model: &Model, list: &[String]) -> Result<Vec<(Vec<u32>, f32)>
             if !v.is_finite() {
                 return Err(Error::Usage(format!("--init-prop '{s}': value must be finite")));
             }
-            Ok((super::controls::writable_slots(model, name.trim())?, v))
+            Ok((writable_slots(model, name.trim())?, v))
         })
         .collect()
 }
@@ -63,20 +66,11 @@ pub fn init_props(model: &Model, list: &[String]) -> Result<Vec<(Vec<u32>, f32)>
 pub fn start(a: &AircraftIc, choice: TrimChoice) -> Result<(Batch, Option<TrimResult>), Error> {
     let model = load_model(a)?;
     let ic = initial_condition(a)?;
-    let props = init_props(&model, &a.init_prop)?;
-    let mut batch = Batch::new(model, 1);
-    for (slots, v) in &props {
-        for s in slots {
-            batch.set_all(*s, *v);
-        }
-    }
-    ic::initialize(&mut batch, &ic);
-    ic::set_running(&mut batch);
-    let result = match choice {
+    let init_props = init_props(&model, &a.init_prop)?;
+    let trim = match choice {
         TrimChoice::None => None,
-        TrimChoice::Full => Some(trim::trim(&mut batch, 0, &ic, TrimMode::Full)?),
-        TrimChoice::Longitudinal => Some(trim::trim(&mut batch, 0, &ic, TrimMode::Longitudinal)?),
+        TrimChoice::Full => Some(TrimMode::Full),
+        TrimChoice::Longitudinal => Some(TrimMode::Longitudinal),
     };
-    batch.init_histories();
-    Ok((batch, result))
+    crate::fdm::start::start(model, &Start { ic, init_props, trim })
 }

@@ -11,7 +11,7 @@ pub fn run(args: &TrimArgs) -> Result<String, Error> {
     let (_batch, result) = super::setup::start(&args.ic, args.trim)?;
     let r = result.expect("a trim was requested");
     if args.json {
-        let mut v = serde_json::to_value(&r).map_err(|e| Error::Usage(e.to_string()))?;
+        let mut v = serde_json::to_value(&r).map_err(|e| Error::Serialize { what: "the trim result".into(), message: e.to_string() })?;
         v["aircraft"] = serde_json::Value::String(args.ic.aircraft.clone());
         v["altitude_ft"] = serde_json::json!(args.ic.altitude_ft);
         return Ok(v.to_string());

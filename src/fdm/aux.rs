@@ -4,9 +4,9 @@
 //! previous frame, and the pilot accelerations last frame's body acceleration, as in JSBSim.
 
 use crate::fdm::atmosphere::{G0, GAMMA, P_SL, R_AIR, T_SL};
-use crate::fdm::lane::Lane;
 use crate::fdm::eom::{cross, dcm_n2b};
 use crate::fdm::ir::Metrics;
+use crate::fdm::lane::Lane;
 use crate::fdm::props::b;
 
 /// Knots per ft/s.

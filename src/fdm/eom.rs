@@ -5,8 +5,8 @@
 //! Adams–Bashforth 2 for velocity), in JSBSim's step order. Integrating in NED rather than
 //! ECI changes the discretisation only at order dt²·Ω (about 1e-10 rad per frame).
 
-use crate::fdm::lane::Lane;
 use crate::fdm::earth;
+use crate::fdm::lane::Lane;
 use crate::fdm::props::b;
 
 /// Body-to-NED quaternion → NED-to-body direction cosine matrix (rows: body axes).

@@ -2,9 +2,9 @@
 //! (FGExternalReactions): axis sums → body forces, and moments transferred from the
 //! aerodynamic reference point (or force location) to the CG.
 
-use crate::fdm::lane::Lane;
 use crate::fdm::eom::{cross, dcm_n2b, mul};
 use crate::fdm::ir::{ForceAxes, Frame, Model};
+use crate::fdm::lane::Lane;
 use crate::fdm::mass::structural_to_body;
 use crate::fdm::props::b;
 

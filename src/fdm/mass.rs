@@ -2,8 +2,8 @@
 //! contents. As in JSBSim, the tanks' contents are those after the previous frame's
 //! Propulsion run, and their parallel-axis terms use the CG of the previous frame.
 
-use crate::fdm::lane::Lane;
 use crate::fdm::ir::{MassBalance, Tank};
+use crate::fdm::lane::Lane;
 use crate::fdm::props::b;
 
 /// Pounds to slugs (1 / 32.174049).

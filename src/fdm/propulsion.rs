@@ -2,9 +2,9 @@
 //! moments about the CG, then fuel drawn from the feed tanks of the highest priority that
 //! still hold usable fuel.
 
-use crate::fdm::lane::Lane;
 use crate::fdm::eom::cross;
 use crate::fdm::ir::Model;
+use crate::fdm::lane::Lane;
 use crate::fdm::mass::structural_to_body;
 use crate::fdm::props::b;
 use crate::fdm::turbine::turbine;

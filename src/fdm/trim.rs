@@ -11,7 +11,8 @@ use crate::fdm::ic::{self, InitialCondition};
 use crate::fdm::props::b;
 
 /// Which trim.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum TrimMode {
     /// do_simple_trim 0.
     Longitudinal,

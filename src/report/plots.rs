@@ -16,8 +16,8 @@
 use crate::error::Error;
 use crate::report::figure::{Boxes, Figure, Heat, Lines, Panel, Scatter, Series, PALETTE};
 use crate::report::table::Table;
+use crate::stats::median;
 use crate::sweep::collect;
-use crate::train::metrics::median;
 use plotters::style::{RGBColor, BLACK};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -382,7 +382,7 @@ pub fn plot_sweep(dir: &Path, out: &Path) -> Result<Vec<PathBuf>, Error> {
     let ids = t.strings("id").unwrap_or_default();
     let mut member_curves: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
     for id in &ids {
-        let p = crate::sweep::runner::member_dir(dir, id).join("metrics.csv");
+        let p = crate::sweep::member::member_dir(dir, id).join("metrics.csv");
         if let Ok(mt) = Table::read(&p) {
             if let Ok(c) = curves(&mt, &p) {
                 member_curves.insert(id.clone(), c.values().flatten().map(|r| (r.0, r.2)).collect());

@@ -4,8 +4,9 @@
 //! the simulation and learning only).
 
 use crate::error::Error;
+use crate::store::write_atomic;
+use crate::sweep::member::member_dir;
 use crate::sweep::plan::display;
-use crate::sweep::runner::{member_dir, write_atomic};
 use std::collections::BTreeSet;
 use std::path::Path;
 

@@ -4,10 +4,10 @@
 //! derived from the same hash, so its results do not depend on which members it is packed
 //! with or on sharding.
 
+use crate::config::TrainConfig;
 use crate::error::Error;
 use crate::rng::Pcg32;
 use crate::sweep::spec::{param_label, Domain, Method, Spec};
-use crate::train::config::TrainConfig;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -50,7 +50,7 @@ pub struct Plan {
 /// A value written canonically (valid TOML; Rust's float formatting, which is stable).
 pub fn canonical(v: &toml::Value) -> String {
     match v {
-        toml::Value::String(s) => serde_json::to_string(s).unwrap_or_default(),
+        toml::Value::String(s) => serde_json::Value::String(s.clone()).to_string(),
         toml::Value::Integer(i) => i.to_string(),
         toml::Value::Float(f) => format!("{f:?}"),
         toml::Value::Boolean(b) => b.to_string(),
@@ -59,10 +59,7 @@ pub fn canonical(v: &toml::Value) -> String {
         toml::Value::Table(t) => {
             format!(
                 "{{{}}}",
-                t.iter()
-                    .map(|(k, v)| format!("{}={}", serde_json::to_string(k).unwrap_or_default(), canonical(v)))
-                    .collect::<Vec<_>>()
-                    .join(",")
+                t.iter().map(|(k, v)| format!("{}={}", serde_json::Value::String(k.clone()), canonical(v))).collect::<Vec<_>>().join(",")
             )
         }
     }
@@ -201,7 +198,7 @@ impl Plan {
                     std::fs::read_to_string(&p).map_err(|e| Error::Config(format!("{file}: base: cannot read {}: {e}", p.display())))?;
                 (p.display().to_string(), text)
             }
-            None => ("configs/default.toml (embedded)".to_string(), crate::commands::train::DEFAULT_CONFIG.to_string()),
+            None => ("configs/default.toml (embedded)".to_string(), crate::config::DEFAULT_CONFIG.to_string()),
         };
         let base = TrainConfig::resolve(Some((&base_name, &base_text)), &[]).map_err(|e| Error::Config(format!("{file}: base: {e}")))?;
         // Each parameter alone first, so an unknown key or a bad value names the parameter.

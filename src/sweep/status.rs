@@ -6,7 +6,7 @@
 
 use crate::error::Error;
 use crate::sweep::collect::read_plan;
-use crate::sweep::runner::member_dir;
+use crate::sweep::member::member_dir;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::Path;

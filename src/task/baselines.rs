@@ -5,7 +5,8 @@
 //! the stick toward it; it moves the throttle by the Mach error (with a lead on the Mach
 //! rate); each decision it takes the one action that reduces its larger normalised error.
 
-use crate::agent::policy::Action;
+pub use crate::task::actions::noop_index;
+use crate::task::actions::Action;
 
 /// A state the baselines act on (units as in the observation).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,11 +55,6 @@ impl Default for PGains {
             mach_band: 0.0005,
         }
     }
-}
-
-/// The index of the no-op in a tableau (all increments zero), if any.
-pub fn noop_index(tableau: &[Action]) -> Option<usize> {
-    tableau.iter().position(|a| a.d_lat == 0.0 && a.d_long == 0.0 && a.d_rp == 0.0 && a.d_thr == 0.0)
 }
 
 /// The proportional controller's choice.

@@ -1,10 +1,10 @@
 //! The cockpit controls the agent moves: longitudinal and lateral stick, rudder pedals and
 //! throttle (every engine), as JSBSim's normalised commands, kept in their ranges.
 
-use crate::agent::policy::Action;
 use crate::fdm::cpu::Batch;
 use crate::fdm::ir::{Model, Slot};
 use crate::fdm::props::b;
+use crate::task::actions::Action;
 
 /// Slots of the four controls.
 #[derive(Debug, Clone, PartialEq)]

@@ -3,7 +3,7 @@
 //! the aircraft's momentum (the distance of the state predicted ahead from its rates), an
 //! integrated-error cost, and way-points; plus optional potential-based shaping.
 
-use crate::train::config::{CostConfig, TaskConfig};
+use crate::task::config::{CostConfig, CostKind, TaskConfig};
 
 /// What the cost needs of a state.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,23 +54,23 @@ impl Cost {
     /// The cost of the state after a decision lasting `dt` seconds.
     pub fn step(&mut self, s: &CostState, dt: f64) -> f64 {
         let (h, m) = (s.h_ft as f64, s.mach as f64);
-        match self.cfg.kind.as_str() {
-            "momentum" => {
+        match self.cfg.kind {
+            CostKind::Momentum => {
                 let tau = self.cfg.lookahead_s;
                 self.distance(h + tau * s.hdot_fps as f64, m + tau * s.mach_dot as f64, self.target_h, self.target_m)
             }
-            "integral" => {
+            CostKind::Integral => {
                 let e = (h - self.target_h) / self.cfg.h_tol_ft + (m - self.target_m) / self.cfg.m_tol * self.cfg.g_m / self.cfg.g_h;
                 self.integral += e * dt;
                 self.distance(h, m, self.target_h, self.target_m) + self.cfg.integral_gain * self.cfg.g_h * self.integral.abs()
             }
-            "waypoints" => {
+            CostKind::Waypoints => {
                 let f = (s.t as f64 / self.cfg.waypoint_seconds).clamp(0.0, 1.0);
                 let th = self.start_h + f * (self.target_h - self.start_h);
                 let tm = self.start_m + f * (self.target_m - self.start_m);
                 self.distance(h, m, th, tm)
             }
-            _ => self.distance(h, m, self.target_h, self.target_m),
+            CostKind::Table3 => self.distance(h, m, self.target_h, self.target_m),
         }
     }
 
@@ -94,11 +94,11 @@ impl Cost {
         let dh = (task.crash_altitude_ft - self.target_h).abs().max((task.ceiling_ft - self.target_h).abs());
         let dm = (task.mach_limits[0] - self.target_m).abs().max((task.mach_limits[1] - self.target_m).abs());
         let base = self.cfg.g_h * dh / self.cfg.h_tol_ft + self.cfg.g_m * dm / self.cfg.m_tol;
-        match self.cfg.kind.as_str() {
+        match self.cfg.kind {
             // The momentum cost's prediction can leave the envelope by its lookahead.
-            "momentum" => base * 2.0,
-            "integral" => base * (1.0 + self.cfg.integral_gain * task.trial_seconds),
-            _ => base,
+            CostKind::Momentum => base * 2.0,
+            CostKind::Integral => base * (1.0 + self.cfg.integral_gain * task.trial_seconds),
+            CostKind::Table3 | CostKind::Waypoints => base,
         }
     }
 }
@@ -117,7 +117,7 @@ mod tests {
 
     #[test]
     fn waypoint_target_moves_from_start_to_goal() {
-        let cfg = CostConfig { kind: "waypoints".into(), ..Default::default() };
+        let cfg = CostConfig { kind: CostKind::Waypoints, ..Default::default() };
         let mut c = Cost::new(&cfg, &TaskConfig::default());
         let at = |t: f32| CostState { h_ft: 8000.0, mach: 0.6, hdot_fps: 0.0, mach_dot: 0.0, vt_fps: 650.0, t };
         // f32 states: the cost is exact to about 1e-3.

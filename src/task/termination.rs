@@ -5,7 +5,7 @@
 use crate::fdm::cpu::Batch;
 use crate::fdm::ir::{Model, Op};
 use crate::fdm::props::b;
-use crate::train::config::TaskConfig;
+use crate::task::config::TaskConfig;
 
 /// Why a trial ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -115,7 +115,7 @@ mod tests {
     #[ignore]
     fn print_f16_envelope() {
         let m = crate::fdm::jsbsim::load("f16", None).unwrap();
-        let e = super::Envelope::new(&m, &crate::train::config::TaskConfig::default());
+        let e = super::Envelope::new(&m, &crate::task::config::TaskConfig::default());
         eprintln!("{e:?}");
     }
 }

@@ -19,15 +19,16 @@ pub fn write_safetensors(
     tensors: &BTreeMap<String, (Vec<usize>, Vec<f32>)>,
     meta: &BTreeMap<String, String>,
 ) -> Result<(), Error> {
+    let ser = |e: serde_json::Error| Error::Serialize { what: path.display().to_string(), message: e.to_string() };
     let mut header = serde_json::Map::new();
-    header.insert("__metadata__".into(), serde_json::to_value(meta).unwrap_or_default());
+    header.insert("__metadata__".into(), serde_json::to_value(meta).map_err(ser)?);
     let mut offset = 0usize;
     for (name, (shape, data)) in tensors {
         let len = data.len() * 4;
         header.insert(name.clone(), serde_json::json!({"dtype": "F32", "shape": shape, "data_offsets": [offset, offset + len]}));
         offset += len;
     }
-    let mut h = serde_json::to_vec(&serde_json::Value::Object(header)).unwrap_or_default();
+    let mut h = serde_json::to_vec(&serde_json::Value::Object(header)).map_err(ser)?;
     while !h.len().is_multiple_of(8) {
         h.push(b' ');
     }

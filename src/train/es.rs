@@ -7,95 +7,18 @@
 //! search; all seeds' candidates share one batch.
 
 use crate::agent::network::QNet;
+use crate::backend::cpu;
+use crate::backend::{Episode, Flights, Pilots, Rollout};
+use crate::config::{EsConfig, EsFitness, TrainConfig};
 use crate::error::Error;
-use crate::fdm::cpu::Batch;
 use crate::rng::Pcg32;
-use crate::train::config::TrainConfig;
+use crate::stats::median;
+use crate::task::World;
+use crate::train::agent::{pilots, Agent};
 use crate::train::metrics::TrialMetrics;
-use crate::train::trainer::{self, Agent, Pilot, Setup};
+use crate::train::returns::{flight_metrics, rewards, Scales};
+use crate::train::setup::{trimmed_state, world_of, Setup};
 use std::sync::Arc;
-
-/// Evolution-strategy settings (used when `learning.algorithm = "es"`).
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct EsConfig {
-    /// Antithetic pairs per generation (default: 24, i.e. 48 candidates).
-    pub pairs: usize,
-    /// Noise standard deviation on the weights (default: 0.05).
-    pub sigma: f64,
-    /// Adam step size (default: 0.02).
-    pub learning_rate: f64,
-    /// L2 weight decay per step (default: 0.001).
-    pub weight_decay: f64,
-    /// Starts each candidate flies per generation: the nominal and randomly perturbed ones
-    /// (default: 2).
-    pub starts: usize,
-    /// What a candidate is ranked by: "mean_reward" (the undiscounted mean reward over the
-    /// whole trial, a crash charging every missing step at the terminal value's rate, so the
-    /// last seconds count as much as the first) or "return" (the discounted return the Q(λ)
-    /// agent maximises, which with γ = 0.99 at 10 Hz barely sees the trial's end)
-    /// (default: mean_reward).
-    pub fitness: String,
-    /// Added to a flight's fitness when it flies the full trial and ends within the capture
-    /// tolerances of both targets (reward units; default: 0). Larger than the spread of the
-    /// returns, it ranks every capturing candidate above every other, then by fitness.
-    pub capture_bonus: f64,
-    /// The bonus needs the final errors within this fraction of the task's capture
-    /// tolerances (default: 1.0; 0.5 asks for a margin, so that capture survives other starts).
-    pub capture_fraction: f64,
-    /// DAgger rounds imitating the proportional controller before the search (see
-    /// [`crate::train::imitate`]; default: 0, off: the search starts from random weights).
-    pub imitate_rounds: usize,
-    /// Passes over the gathered examples per imitation round (default: 10).
-    pub imitate_epochs: usize,
-    /// Adam step size of the imitation (default: 0.01).
-    pub imitate_learning_rate: f64,
-}
-
-impl Default for EsConfig {
-    fn default() -> Self {
-        EsConfig {
-            pairs: 24,
-            sigma: 0.05,
-            learning_rate: 0.02,
-            weight_decay: 0.001,
-            starts: 2,
-            fitness: "mean_reward".into(),
-            capture_bonus: 0.0,
-            capture_fraction: 1.0,
-            imitate_rounds: 0,
-            imitate_epochs: 10,
-            imitate_learning_rate: 0.01,
-        }
-    }
-}
-
-impl EsConfig {
-    /// Checks the settings; errors name the key.
-    pub fn validate(&self) -> Result<(), Error> {
-        let bad = |key: &str, why: &str| Err(Error::Config(format!("es.{key}: {why}")));
-        let positive = |v: f64| v > 0.0 && v.is_finite();
-        if self.pairs == 0 {
-            return bad("pairs", "must be at least 1");
-        }
-        if self.starts == 0 {
-            return bad("starts", "must be at least 1");
-        }
-        if !positive(self.sigma) {
-            return bad("sigma", "must be > 0");
-        }
-        if !positive(self.learning_rate) {
-            return bad("learning_rate", "must be > 0");
-        }
-        if self.imitate_rounds > 0 && !positive(self.imitate_learning_rate) {
-            return bad("imitate_learning_rate", "must be > 0");
-        }
-        if !["mean_reward", "return"].contains(&self.fitness.as_str()) {
-            return bad("fitness", &format!("'{}' is not mean_reward or return", self.fitness));
-        }
-        Ok(())
-    }
-}
 
 /// Indices of the trainable weights: the connected input weights and all output weights.
 fn params(net: &QNet) -> Vec<f32> {
@@ -123,16 +46,16 @@ fn gaussian(rng: &mut Pcg32) -> f32 {
 
 /// A candidate's score on one flight (higher is better); see [`EsConfig::fitness`] and
 /// [`EsConfig::capture_bonus`].
-fn fitness(setup: &Setup, sc: &trainer::Scales, ep: &trainer::Episode, es: &EsConfig, n_steps: usize) -> f64 {
-    let m = trainer::flight_metrics(setup, sc, ep, 0, 0, "es", 0);
+fn fitness(setup: &Setup, sc: &Scales, ep: &Episode, es: &EsConfig, n_steps: usize) -> f64 {
+    let m = flight_metrics(setup, sc, ep, 0, 0, "es", 0);
     let t = &setup.cfg.task;
     let inside =
         m.final_abs_dh_ft < es.capture_fraction * t.capture_altitude_ft && m.final_abs_dmach < es.capture_fraction * t.capture_mach;
     let bonus = if m.captured && inside { es.capture_bonus } else { 0.0 };
-    if es.fitness == "return" {
+    if es.fitness == EsFitness::Return {
         return m.mc_return + bonus;
     }
-    let r = trainer::rewards(sc, ep);
+    let r = rewards(sc, ep);
     let missing = n_steps.saturating_sub(r.len()) as f64;
     let crash_rate = if ep.end.terminal() { sc.terminal_value * (1.0 - sc.gamma) } else { 0.0 };
     (r.iter().sum::<f64>() + missing * crash_rate) / n_steps.max(1) as f64 + bonus
@@ -144,15 +67,14 @@ fn imitate_teacher(
     setup: &Setup,
     cfg: &TrainConfig,
     searches: &mut [Search],
-    pool: &Setup,
-    fleet: &mut Fleet,
+    pool: &World,
+    rollout: &mut dyn Rollout,
     quiet: bool,
 ) -> Result<(), Error> {
     use crate::train::imitate::{self, Fit};
     use rayon::prelude::*;
     let es = &cfg.es;
-    let refs: Vec<&[f32]> = pool.starts.iter().map(|v| v.as_slice()).collect();
-    let teacher = trainer::fly(setup, &mut Batch::new(setup.model.clone(), refs.len()), &refs, &Pilot::Proportional(cfg.baseline), &|_| 0);
+    let teacher = cpu::fly(pool, &Pilots::Proportional(cfg.baseline), &Flights::from_each_start(pool.starts.len()));
     let base: Vec<imitate::Example> = teacher.iter().flat_map(|ep| imitate::label(setup, ep)).collect();
     let mut data: Vec<Vec<imitate::Example>> = vec![base; searches.len()];
     let settings = Fit { epochs: es.imitate_epochs, learning_rate: es.imitate_learning_rate as f32, temperature: 0.1, minibatch: 64 };
@@ -164,13 +86,13 @@ fn imitate_teacher(
         let agents: Vec<Agent> = searches.iter().map(|s| s.agent.clone()).collect();
         let start_of: Vec<usize> = (0..agents.len() * n).map(|i| i % n).collect();
         let agent_of: Vec<usize> = (0..agents.len() * n).map(|i| i / n).collect();
-        let flights = fleet.fly_greedy(pool, &agents, &start_of, &agent_of, 0)?;
+        let flights = fly_greedy(rollout, pool, &agents, Flights { start_of, pilot_of: agent_of, instance_of: None }, 0)?;
         let mut agree = Vec::new();
         let mut captured = 0;
         for (i, ep) in flights.iter().enumerate() {
             let labelled = imitate::label(setup, ep);
             agree.push(imitate::agreement(&agents[i / n].net, &labelled));
-            captured += trainer::flight_metrics(setup, &agents[i / n].scales(), ep, 0, 0, "imitate", 0).captured as usize;
+            captured += flight_metrics(setup, &agents[i / n].scales(), ep, 0, 0, "imitate", 0).captured as usize;
             data[i / n].extend(labelled);
         }
         if !quiet {
@@ -178,7 +100,7 @@ fn imitate_teacher(
                 "imitation round {}/{}: agreement with the controller on own flights (median) {:.3}, captured {}/{}",
                 round + 1,
                 es.imitate_rounds,
-                crate::train::metrics::median(&agree),
+                median(&agree),
                 captured,
                 flights.len()
             ));
@@ -190,31 +112,10 @@ fn imitate_teacher(
     Ok(())
 }
 
-/// Where greedy flights fly: the CPU executor, or a backend's rollout (the GPU).
-struct Fleet<'r> {
-    rollout: Option<&'r mut dyn trainer::Rollout>,
-}
-
-impl Fleet<'_> {
-    /// Flies `agents` greedily: flight `i` from `pool.starts[start_of[i]]` by
-    /// `agents[agent_of[i]]`, with `trial` keying the (unused at ε = 0) draws.
-    fn fly_greedy(
-        &mut self,
-        pool: &Setup,
-        agents: &[Agent],
-        start_of: &[usize],
-        agent_of: &[usize],
-        trial: u32,
-    ) -> Result<Vec<trainer::Episode>, Error> {
-        match self.rollout.as_mut() {
-            Some(r) => Ok(r.fly_agents(pool, agents, start_of, agent_of, true, trial)?.0),
-            None => {
-                let refs: Vec<&[f32]> = start_of.iter().map(|&k| pool.starts[k].as_slice()).collect();
-                let mut batch = Batch::new(pool.model.clone(), refs.len());
-                Ok(trainer::fly(pool, &mut batch, &refs, &Pilot::Agents { agents, eval: true, trial }, &|i| agent_of[i]))
-            }
-        }
-    }
+/// Flies `agents` greedily on `rollout`: flight `i` from `pool.starts[start_of[i]]` by
+/// `agents[pilot_of[i]]`, with `trial` keying the (unused at ε = 0) draws.
+fn fly_greedy(rollout: &mut dyn Rollout, pool: &World, agents: &[Agent], flights: Flights, trial: u32) -> Result<Vec<Episode>, Error> {
+    Ok(rollout.fly(pool, &pilots(agents, true, trial), &flights)?.episodes)
 }
 
 /// The state of every search after a generation: all a resume needs to go on exactly as
@@ -263,7 +164,7 @@ struct Search {
 /// Trains every agent (seed) by evolution strategies for `cfg.trials` generations; returns
 /// the trained agents and a metrics row per agent and generation (the centre weights flown
 /// greedily from the nominal start).
-/// The flights fly on `rollout` when given (the GPU), else on the CPU executor.
+/// The flights fly on `rollout` (the run's executor).
 /// `on_generation` gets each generation's rows and the state after it, and returns whether
 /// to go on: false stops after that generation (fewer rows than `cfg.trials` come back).
 /// `resume` continues a search from a snapshot (its rows come back first).
@@ -271,11 +172,10 @@ pub fn train(
     setup: &Setup,
     cfg: &TrainConfig,
     quiet: bool,
-    rollout: Option<&mut dyn trainer::Rollout>,
+    rollout: &mut dyn Rollout,
     resume: Option<Resume>,
     mut on_generation: impl FnMut(usize, &[TrialMetrics], &EsSnapshot) -> bool,
 ) -> Result<(Vec<Agent>, Vec<Vec<TrialMetrics>>), Error> {
-    let mut fleet = Fleet { rollout };
     let es = &cfg.es;
     es.validate()?;
     let n_steps = cfg.steps_per_trial();
@@ -294,16 +194,15 @@ pub fn train(
     let t = &cfg.task;
     let mut rows_all = Vec::with_capacity(cfg.trials);
     // Perturbed training starts, trimmed once.
-    let mut pool = vec![setup.starts[0].clone()];
+    let mut pool = vec![setup.world.starts[0].clone()];
     for _ in 0..8 {
         let alt = t.start_altitude_ft + start_rng.range(-1.0, 1.0) as f64 * cfg.eval.spread_altitude_ft;
         let mach = t.start_mach + start_rng.range(-1.0, 1.0) as f64 * cfg.eval.spread_mach;
-        pool.push(trainer::trimmed_state(&setup.model, cfg, alt, mach, 0.0)?);
+        pool.push(trimmed_state(&setup.world.model, cfg, alt, mach, 0.0)?);
     }
-    // The setup with the training starts in place of the evaluation ones (same model).
-    let mut pool_setup = Setup::with_model(cfg.clone(), setup.model.clone())?;
-    pool_setup.starts = pool;
-    let pool = &pool_setup;
+    // The task with the training starts in place of the evaluation ones (same model).
+    let pool_world = world_of(cfg, setup.world.model.clone(), pool);
+    let pool = &pool_world;
     let first = match resume {
         Some(r) => {
             if r.snapshot.searches.len() != searches.len() || r.rows.len() != r.snapshot.generations {
@@ -324,7 +223,7 @@ pub fn train(
         }
         None => {
             if es.imitate_rounds > 0 {
-                imitate_teacher(setup, cfg, &mut searches, pool, &mut fleet, quiet)?;
+                imitate_teacher(setup, cfg, &mut searches, pool, rollout, quiet)?;
             }
             0
         }
@@ -353,7 +252,7 @@ pub fn train(
         }
         let start_of: Vec<usize> = (0..total).map(|i| starts[i % n_starts]).collect();
         let agent_of: Vec<usize> = (0..total).map(|i| i / n_starts).collect();
-        let episodes = fleet.fly_greedy(pool, &cands, &start_of, &agent_of, gen as u32)?;
+        let episodes = fly_greedy(rollout, pool, &cands, Flights { start_of, pilot_of: agent_of, instance_of: None }, gen as u32)?;
         for (si, s) in searches.iter_mut().enumerate() {
             let sc = s.agent.scales();
             let fit: Vec<f64> = (0..n_cand)
@@ -392,18 +291,18 @@ pub fn train(
         }
         // The centre weights, flown greedily from the nominal start.
         let agents: Vec<Agent> = searches.iter().map(|s| s.agent.clone()).collect();
-        let eps = fleet.fly_greedy(pool, &agents, &vec![0; cfg.agents], &(0..cfg.agents).collect::<Vec<_>>(), gen as u32)?;
+        let eps = fly_greedy(rollout, pool, &agents, Flights::one_each(cfg.agents), gen as u32)?;
         let rows: Vec<TrialMetrics> = agents
             .iter()
             .zip(&eps)
             .map(|(a, ep)| {
-                let mut m = trainer::flight_metrics(setup, &a.scales(), ep, a.index, gen, "train", 0);
+                let mut m = flight_metrics(setup, &a.scales(), ep, a.index, gen, "train", 0);
                 m.explore_fraction = 0.0;
                 m
             })
             .collect();
         if !quiet && (gen + 1) % (cfg.trials / 20).max(1) == 0 {
-            let med = |f: &dyn Fn(&TrialMetrics) -> f64| crate::train::metrics::median(&rows.iter().map(f).collect::<Vec<_>>());
+            let med = |f: &dyn Fn(&TrialMetrics) -> f64| median(&rows.iter().map(f).collect::<Vec<_>>());
             crate::log::progress(format!(
                 "es generation {}/{}: centre return (median) {:.3}, final |dH| {:.0} ft, |dM| {:.4}, {:.0}s",
                 gen + 1,

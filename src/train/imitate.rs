@@ -8,10 +8,11 @@
 //! (`es.imitate_rounds`) from a policy that already flies the manoeuvre.
 
 use crate::agent::network::{bipolar_slope, QNet};
+use crate::backend::Episode;
 use crate::rng::Pcg32;
 use crate::task::baselines::{self, PilotView};
 use crate::task::observation::N;
-use crate::train::trainer::{Episode, Setup};
+use crate::train::setup::Setup;
 
 /// One labelled state: scaled observation and the controller's action.
 #[derive(Debug, Clone, Copy)]
@@ -33,7 +34,7 @@ pub fn label(setup: &Setup, ep: &Episode) -> Vec<Example> {
             let r = &s.raw;
             let mach_dot = if k == 0 { 0.0 } else { (r[6] - ep.steps[k - 1].raw[6]) / dt };
             let view = PilotView { h_ft: r[7], hdot_fps: r[8], mach: r[6], mach_dot, q_dps: r[3], stick: r[0] };
-            Example { x: s.x, action: baselines::proportional(&setup.tableau, &view, th, tm, &cfg.baseline) }
+            Example { x: s.x, action: baselines::proportional(&setup.world.tableau, &view, th, tm, &cfg.baseline) }
         })
         .collect()
 }

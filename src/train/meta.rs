@@ -6,7 +6,8 @@
 
 use crate::backend::Backend;
 use crate::error::Error;
-use crate::sweep::runner::write_atomic;
+use crate::log::clock::utc_now;
+use crate::store::write_json;
 use serde::Serialize;
 use std::path::Path;
 
@@ -85,7 +86,7 @@ pub struct RunMeta {
 
 /// What a run is: its config and, for a sweep member, its id and resume point.
 pub struct RunInfo<'a> {
-    pub cfg: &'a crate::train::config::TrainConfig,
+    pub cfg: &'a crate::config::TrainConfig,
     pub backend: &'a Backend,
     pub member: Option<&'a str>,
     pub resumed_from_trial: Option<usize>,
@@ -120,7 +121,7 @@ impl RunMeta {
 
     /// Writes it into `dir` (atomically).
     pub fn write(&self, dir: &Path) -> Result<(), Error> {
-        write_atomic(&dir.join(META_FILE), &serde_json::to_string_pretty(self).unwrap_or_default())
+        write_json(&dir.join(META_FILE), self)
     }
 }
 
@@ -136,49 +137,17 @@ pub fn finish(dir: &Path, status: &str, wall_s: f64) -> Result<(), Error> {
         o.insert("finished_utc".into(), utc_now().into());
         o.insert("wall_s".into(), serde_json::json!(wall_s));
     }
-    write_atomic(&path, &serde_json::to_string_pretty(&v).unwrap_or_default())
+    write_json(&path, &v)
 }
 
 fn host() -> Host {
-    let hostname = std::fs::read_to_string("/proc/sys/kernel/hostname")
-        .ok()
-        .map(|s| s.trim().to_string())
-        .or_else(|| std::env::var("HOSTNAME").ok())
-        .or_else(|| std::env::var("COMPUTERNAME").ok())
-        .unwrap_or_default();
-    let cpu_model = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|t| t.lines().find(|l| l.starts_with("model name")).and_then(|l| l.split_once(':')).map(|(_, v)| v.trim().to_string()))
-        .unwrap_or_default();
     Host {
-        hostname,
+        hostname: crate::host::hostname(),
         os: std::env::consts::OS.to_string(),
         arch: std::env::consts::ARCH.to_string(),
-        cpus: std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
-        cpu_model,
+        cpus: crate::host::available_threads(),
+        cpu_model: crate::host::cpu_model().unwrap_or_default(),
     }
-}
-
-/// The current UTC time, RFC 3339 to the second.
-pub fn utc_now() -> String {
-    let secs = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs() as i64).unwrap_or(0);
-    rfc3339(secs)
-}
-
-/// Seconds since 1970-01-01T00:00:00Z as RFC 3339 (proleptic Gregorian calendar; H. Hinnant's
-/// days-to-civil algorithm).
-pub fn rfc3339(secs: i64) -> String {
-    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z - era * 146_097;
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let day = doy - (153 * mp + 2) / 5 + 1;
-    let month = if mp < 10 { mp + 3 } else { mp - 9 };
-    let year = yoe + era * 400 + i64::from(month <= 2);
-    format!("{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z", rem / 3600, rem % 3600 / 60, rem % 60)
 }
 
 #[cfg(test)]
@@ -186,18 +155,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn utc_dates_are_calendar_dates() {
-        assert_eq!(rfc3339(0), "1970-01-01T00:00:00Z");
-        assert_eq!(rfc3339(951_782_400), "2000-02-29T00:00:00Z");
-        assert_eq!(rfc3339(1_798_761_599), "2026-12-31T23:59:59Z");
-        assert_eq!(rfc3339(-1), "1969-12-31T23:59:59Z");
-    }
-
-    #[test]
     fn start_then_finish_records_status_and_timing() {
         let dir = std::env::temp_dir().join(format!("ftma-meta-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let cfg = crate::train::config::TrainConfig::default();
+        let cfg = crate::config::TrainConfig::default();
         let m = RunMeta::start(&RunInfo { cfg: &cfg, backend: &Backend::Cpu, member: Some("abc"), resumed_from_trial: Some(25) });
         m.write(&dir).unwrap();
         let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join(META_FILE)).unwrap()).unwrap();

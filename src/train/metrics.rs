@@ -1,9 +1,7 @@
-//! Per-agent, per-trial metrics (written to metrics.jsonl and metrics.csv as each trial
-//! ends, so a killed run keeps what it had), and the run summary.
+//! Per-agent, per-trial metrics rows (written to metrics.jsonl and metrics.csv as each trial
+//! ends by [`crate::train::metrics_writer`]), and the run summary.
 
 use serde::Serialize;
-use std::io::Write;
-use std::path::Path;
 
 /// One agent's trial.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -76,66 +74,9 @@ impl TrialMetrics {
     }
 }
 
-/// Writes metrics rows to metrics.jsonl and metrics.csv (flushed per trial), and optionally
-/// their population statistics as TensorBoard scalars.
-pub struct MetricsWriter {
-    jsonl: std::io::BufWriter<std::fs::File>,
-    csv: std::io::BufWriter<std::fs::File>,
-    tensorboard: Option<crate::report::tensorboard::EventWriter>,
-}
-
-impl MetricsWriter {
-    /// Creates metrics.jsonl and metrics.csv (with its header) in `dir`.
-    pub fn create(dir: &Path) -> std::io::Result<Self> {
-        let jsonl = std::io::BufWriter::new(std::fs::File::create(dir.join("metrics.jsonl"))?);
-        let mut csv = std::io::BufWriter::new(std::fs::File::create(dir.join("metrics.csv"))?);
-        writeln!(csv, "{CSV_HEADER}")?;
-        Ok(MetricsWriter { jsonl, csv, tensorboard: None })
-    }
-
-    /// Also writes each batch of rows as TensorBoard scalars into `dir`.
-    pub fn with_tensorboard(mut self, dir: &Path) -> std::io::Result<Self> {
-        self.tensorboard = Some(crate::report::tensorboard::EventWriter::create(dir)?);
-        Ok(self)
-    }
-
-    /// Appends `rows` (one trial of every agent, or an evaluation) and flushes.
-    pub fn write(&mut self, rows: &[TrialMetrics]) -> std::io::Result<()> {
-        for r in rows {
-            writeln!(self.jsonl, "{}", serde_json::to_string(r).unwrap_or_default())?;
-            writeln!(self.csv, "{}", r.csv_row())?;
-        }
-        self.jsonl.flush()?;
-        self.csv.flush()?;
-        if let Some(tb) = self.tensorboard.as_mut() {
-            tb.rows(rows)?;
-        }
-        Ok(())
-    }
-}
-
-/// Median of a slice (NaN for an empty one).
-pub fn median(v: &[f64]) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    let mut s: Vec<f64> = v.to_vec();
-    s.sort_by(f64::total_cmp);
-    let n = s.len();
-    if n % 2 == 1 {
-        s[n / 2]
-    } else {
-        0.5 * (s[n / 2 - 1] + s[n / 2])
-    }
-}
-
-/// Mean of a slice (NaN for an empty one).
-pub fn mean(v: &[f64]) -> f64 {
-    if v.is_empty() {
-        f64::NAN
-    } else {
-        v.iter().sum::<f64>() / v.len() as f64
-    }
+/// One metrics row as a JSON line (NaN as null).
+pub fn metrics_json(row: &TrialMetrics) -> Result<String, crate::error::Error> {
+    serde_json::to_string(row).map_err(|e| crate::error::Error::Serialize { what: "a metrics row".into(), message: e.to_string() })
 }
 
 /// The run summary `ftma train --json` prints.
@@ -172,16 +113,4 @@ pub struct Summary {
     pub q_positive_alarms: usize,
     pub reward_scale: f64,
     pub terminal_value: f64,
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn medians() {
-        assert_eq!(median(&[3.0, 1.0, 2.0]), 2.0);
-        assert_eq!(median(&[4.0, 1.0, 2.0, 3.0]), 2.5);
-        assert!(median(&[]).is_nan());
-    }
 }

@@ -2,38 +2,9 @@
 //! line refreshed in place on a terminal, plain lines every 5% otherwise, so SLURM and CI logs
 //! get no control characters).
 
-use crate::train::metrics::{mean, median, TrialMetrics};
-use std::io::IsTerminal;
-
-/// How progress is shown.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum ProgressMode {
-    /// `Bar` when stderr is a terminal, else `Lines`.
-    Auto,
-    /// One line refreshed in place (carriage return), every trial.
-    Bar,
-    /// A plain line every 5% of the work and at the end.
-    Lines,
-    /// No progress (other messages stay).
-    Never,
-}
-
-impl ProgressMode {
-    /// `Auto` made concrete for this process's stderr (JSON logs: never a refreshed line).
-    pub fn resolve(self) -> Self {
-        match self {
-            ProgressMode::Bar | ProgressMode::Auto if crate::log::json() => ProgressMode::Lines,
-            ProgressMode::Auto if std::io::stderr().is_terminal() => ProgressMode::Bar,
-            ProgressMode::Auto => ProgressMode::Lines,
-            other => other,
-        }
-    }
-
-    /// Whether anything is shown.
-    pub fn shows(self) -> bool {
-        self != ProgressMode::Never
-    }
-}
+use crate::log::ProgressMode;
+use crate::stats::{mean, median};
+use crate::train::metrics::TrialMetrics;
 
 /// Per-trial progress of `ftma train` on stderr.
 pub struct Progress {
@@ -83,26 +54,5 @@ impl Progress {
         } else {
             crate::log::progress(line);
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn progress_values_parse_and_bad_ones_name_the_flag() {
-        use clap::Parser;
-        let progress = |v: &str| match crate::cli::Cli::try_parse_from(["ftma", "train", "--progress", v]) {
-            Ok(crate::cli::Cli { command: crate::cli::Command::Train { args, .. }, .. }) => Ok(args.progress),
-            Ok(_) => unreachable!("parsed as train"),
-            Err(e) => Err(e.to_string()),
-        };
-        assert_eq!(progress("never").unwrap(), ProgressMode::Never);
-        assert_eq!(progress("bar").unwrap(), ProgressMode::Bar);
-        assert_eq!(ProgressMode::Lines.resolve(), ProgressMode::Lines);
-        assert_ne!(ProgressMode::Auto.resolve(), ProgressMode::Auto);
-        let e = progress("verbose").unwrap_err();
-        assert!(e.contains("--progress") && e.contains("never"), "{e}");
     }
 }

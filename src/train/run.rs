@@ -1,14 +1,22 @@
-//! `ftma train` end to end: set up, train the population with progress, write metrics as
-//! trials end, evaluate, fly the baselines, save checkpoints and the summary.
+//! A training run end to end, as `ftma train` does it: set up, train the population with
+//! progress on the chosen executor, write metrics as trials end, evaluate, fly the
+//! baselines, save checkpoints and the summary, with `meta.json` from start to end.
 
+use crate::backend::{Backend, Pilots, Rollout};
+use crate::config::{Algorithm, TrainConfig};
 use crate::error::Error;
-use crate::fdm::cpu::{Batch, DT};
+use crate::log::ProgressMode;
+use crate::stats::{mean, median};
+use crate::store::write_json;
+use crate::train::agent::Agent;
 use crate::train::checkpoint;
-use crate::train::config::TrainConfig;
-use crate::train::eval::write_trajectory;
-use crate::train::metrics::{mean, median, MetricsWriter, Summary, TrialMetrics};
-use crate::train::progress::{Progress, ProgressMode};
-use crate::train::trainer::{self, Agent, Pilot, Setup};
+use crate::train::evaluate::{baseline, evaluate};
+use crate::train::metrics::{Summary, TrialMetrics};
+use crate::train::metrics_writer::MetricsWriter;
+use crate::train::progress::Progress;
+use crate::train::setup::Setup;
+use crate::train::trajectory::write_trajectory;
+use crate::train::trial::train_trial;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -27,57 +35,43 @@ pub fn save_checkpoints(dir: &Path, setup: &Setup, agents: &[Agent]) -> Result<(
             "agent": a.index,
             "trials": a.trials_done,
             "aircraft": setup.cfg.aircraft.name,
-            "tableau": setup.tableau,
-            "observation_ranges": setup.observer.ranges(),
+            "tableau": setup.world.tableau,
+            "observation_ranges": setup.world.observer.ranges(),
             "reward_scale": setup.reward_scale,
             "terminal_value": setup.terminal_value,
             "config": setup.cfg,
         });
-        let p = base.with_extension("json");
-        std::fs::write(&p, serde_json::to_string_pretty(&side).unwrap_or_default()).map_err(|e| Error::io(&p, e))?;
+        write_json(&base.with_extension("json"), &side)?;
     }
     Ok(())
 }
 
-/// Evaluation, baselines and the summary for trained agents; writes trajectories under `out`.
+/// Evaluation (on `rollout`), baselines (on the CPU executor) and the summary for trained
+/// agents; writes trajectories under `out`. `backend` names the executor in the summary.
 pub fn evaluate_and_summarise(
     setup: &Setup,
     agents: &[Agent],
     out: Option<&Path>,
     train_rows: &[Vec<TrialMetrics>],
     wall_s: f64,
-) -> Result<(Summary, Vec<TrialMetrics>), Error> {
-    evaluate_and_summarise_with(setup, agents, out, train_rows, wall_s, None, "cpu")
-}
-
-/// As [`evaluate_and_summarise`], the agents' evaluation flown by `rollout` when given (the
-/// baselines always fly on the CPU executor); `backend` names the executor in the summary.
-pub fn evaluate_and_summarise_with(
-    setup: &Setup,
-    agents: &[Agent],
-    out: Option<&Path>,
-    train_rows: &[Vec<TrialMetrics>],
-    wall_s: f64,
-    rollout: Option<&mut dyn trainer::Rollout>,
+    rollout: &mut dyn Rollout,
     backend: &str,
 ) -> Result<(Summary, Vec<TrialMetrics>), Error> {
     let cfg = &setup.cfg;
-    let dt = cfg.frames_per_decision() as f64 * DT as f64;
-    let (eval_rows, eval_eps) = match rollout {
-        Some(r) => trainer::evaluate_with(setup, agents, cfg.trials, r)?,
-        None => trainer::evaluate(setup, agents, cfg.trials),
-    };
-    let (noop_rows, noop_eps) = trainer::baseline(setup, &Pilot::Noop, "noop");
-    let (p_rows, p_eps) = trainer::baseline(setup, &Pilot::Proportional(cfg.baseline), "pcontrol");
+    let dt = setup.world.decision_dt();
+    let n_actions = setup.world.tableau.len();
+    let (eval_rows, eval_eps) = evaluate(setup, agents, cfg.trials, rollout)?;
+    let (noop_rows, noop_eps) = baseline(setup, &Pilots::HoldTrim, "noop");
+    let (p_rows, p_eps) = baseline(setup, &Pilots::Proportional(cfg.baseline), "pcontrol");
     if let Some(out) = out {
         let d = out.join("trajectories");
         std::fs::create_dir_all(&d).map_err(|e| Error::io(&d, e))?;
         for (m, ep) in eval_rows.iter().zip(&eval_eps) {
-            write_trajectory(&d.join(format!("eval_agent{:03}_start{}.csv", m.agent, m.start)), ep, dt, setup.tableau.len())?;
+            write_trajectory(&d.join(format!("eval_agent{:03}_start{}.csv", m.agent, m.start)), ep, dt, n_actions)?;
         }
         for (name, eps) in [("noop", &noop_eps), ("pcontrol", &p_eps)] {
             for (k, ep) in eps.iter().enumerate() {
-                write_trajectory(&d.join(format!("{name}_start{k}.csv")), ep, dt, setup.tableau.len())?;
+                write_trajectory(&d.join(format!("{name}_start{k}.csv")), ep, dt, n_actions)?;
             }
         }
     }
@@ -146,29 +140,14 @@ impl Reporting {
     }
 }
 
-/// Trains as `ftma train` does; `out` receives config.toml, metrics, trajectories,
-/// checkpoints and summary.json.
-pub fn train(cfg: TrainConfig, out: Option<&Path>, quiet: bool) -> Result<Summary, Error> {
-    train_with(cfg, out, &Reporting::new(quiet), &crate::backend::Backend::Cpu)
-}
-
-/// The rollout of a backend: None for the CPU executor (the trainer's own `fly`).
-pub fn rollout_of(backend: &crate::backend::Backend) -> Option<Box<dyn trainer::Rollout>> {
-    match backend {
-        crate::backend::Backend::Cpu => None,
-        #[cfg(feature = "gpu")]
-        crate::backend::Backend::Gpu(ctx) => Some(Box::new(crate::backend::gpu::GpuRollout::new(ctx.clone()))),
-    }
-}
-
-/// As [`train`], the agents' trials (training and evaluation) flown on `backend`; the
-/// adapter is recorded in summary.json.
-/// With `out`, meta.json records the run's provenance and ends as "complete" or "failed".
-pub fn train_with(cfg: TrainConfig, out: Option<&Path>, report: &Reporting, backend: &crate::backend::Backend) -> Result<Summary, Error> {
+/// Trains as `ftma train` does, the agents' trials (training and evaluation) flown on
+/// `backend`; `out` receives config.toml, meta.json (the run's provenance, ending "complete"
+/// or "failed"), metrics, trajectories, checkpoints and summary.json (with the adapter).
+pub fn train(cfg: TrainConfig, out: Option<&Path>, report: &Reporting, backend: &Backend) -> Result<Summary, Error> {
     let started = std::time::Instant::now();
     if let Some(o) = out {
         std::fs::create_dir_all(o).map_err(|e| Error::io(o, e))?;
-        std::fs::write(o.join("config.toml"), cfg.to_toml()).map_err(|e| Error::io(o.join("config.toml"), e))?;
+        std::fs::write(o.join("config.toml"), cfg.to_toml()?).map_err(|e| Error::io(o.join("config.toml"), e))?;
         let info = crate::train::meta::RunInfo { cfg: &cfg, backend, member: None, resumed_from_trial: None };
         crate::train::meta::RunMeta::start(&info).write(o)?;
     }
@@ -185,16 +164,16 @@ pub fn train_with(cfg: TrainConfig, out: Option<&Path>, report: &Reporting, back
     result
 }
 
-/// The body of [`train_with`]: trains, evaluates and writes the run's files into `out`.
+/// The body of [`train`]: trains, evaluates and writes the run's files into `out`.
 fn train_into(
     cfg: TrainConfig,
     out: Option<&Path>,
     report: &Reporting,
-    backend: &crate::backend::Backend,
+    backend: &Backend,
     started: std::time::Instant,
 ) -> Result<Summary, Error> {
     let (quiet, progress) = (report.quiet, report.progress);
-    let mut rollout = rollout_of(backend);
+    let mut rollout = backend.rollout();
     let setup = Setup::new(cfg)?;
     let cfg = &setup.cfg;
     if !quiet {
@@ -209,7 +188,6 @@ fn train_into(
         ));
     }
     let mut agents: Vec<Agent> = (0..cfg.agents).map(|i| Agent::new(i, &setup)).collect();
-    let mut batch = Batch::new(setup.model.clone(), cfg.agents);
     let mut writer = match out {
         Some(o) => {
             let w = MetricsWriter::create(o).map_err(|e| Error::io(o.join("metrics.jsonl"), e))?;
@@ -217,10 +195,9 @@ fn train_into(
         }
         None => None,
     };
-    if cfg.learning.algorithm == "es" {
+    if cfg.learning.algorithm == Algorithm::Es {
         let mut write_error = None;
-        let on = rollout.as_mut().map(|r| &mut **r as &mut dyn trainer::Rollout);
-        let (trained, all_rows) = crate::train::es::train(&setup, cfg, !progress.shows(), on, None, |_, rows, _| {
+        let (trained, all_rows) = crate::train::es::train(&setup, cfg, !progress.shows(), rollout.as_mut(), None, |_, rows, _| {
             if let (Some(w), Some(o)) = (writer.as_mut(), out) {
                 if let Err(e) = w.write(rows) {
                     write_error.get_or_insert(Error::io(o.join("metrics.jsonl"), e));
@@ -237,15 +214,10 @@ fn train_into(
     let progress = Progress::new(cfg.trials, progress);
     let mut all_rows = Vec::with_capacity(cfg.trials);
     let mut alarmed = vec![false; agents.len()];
-    let dt = cfg.frames_per_decision() as f64 * DT as f64;
+    let dt = setup.world.decision_dt();
     for trial in 0..cfg.trials {
-        let (rows, eps) = match rollout.as_mut() {
-            Some(r) => {
-                let (rows, eps, _) = trainer::train_trial_with(&setup, &mut agents, r.as_mut(), trial)?;
-                (rows, eps)
-            }
-            None => trainer::train_trial(&setup, &mut agents, &mut batch, trial),
-        };
+        let done = train_trial(&setup, &mut agents, rollout.as_mut(), trial)?;
+        let (rows, eps) = (done.rows, done.episodes);
         for r in &rows {
             if r.q_positive && !alarmed[r.agent] && !quiet {
                 crate::log::warn(format!("alarm: agent {} trial {}: Q turned positive (max |Q| {:.3}) although every reward is negative: the critic is diverging", r.agent, trial, r.q_abs_max));
@@ -257,7 +229,7 @@ fn train_into(
             if trial + 1 == cfg.trials {
                 let d = o.join("trajectories");
                 std::fs::create_dir_all(&d).map_err(|e| Error::io(&d, e))?;
-                write_trajectory(&d.join("train_last_agent000.csv"), &eps[0], dt, setup.tableau.len())?;
+                write_trajectory(&d.join("train_last_agent000.csv"), &eps[0], dt, setup.world.tableau.len())?;
             }
         }
         progress.tick(trial, &rows);
@@ -275,27 +247,23 @@ fn finish(
     all_rows: &[Vec<TrialMetrics>],
     wall_s: f64,
     writer: Option<&mut MetricsWriter>,
-    rollout: Option<&mut Box<dyn trainer::Rollout>>,
-    backend: &crate::backend::Backend,
+    rollout: &mut dyn Rollout,
+    backend: &Backend,
 ) -> Result<Summary, Error> {
-    let (summary, eval_rows) = evaluate_and_summarise_with(
-        setup,
-        agents,
-        out,
-        all_rows,
-        wall_s,
-        rollout.map(|r| r.as_mut() as &mut dyn trainer::Rollout),
-        backend.name(),
-    )?;
+    let (summary, eval_rows) = evaluate_and_summarise(setup, agents, out, all_rows, wall_s, rollout, backend.name())?;
     if let (Some(w), Some(o)) = (writer, out) {
         w.write(&eval_rows).map_err(|e| Error::io(o.join("metrics.jsonl"), e))?;
         save_checkpoints(&o.join("checkpoints"), setup, agents)?;
-        let p = o.join("summary.json");
-        let mut v = serde_json::to_value(&summary).unwrap_or_default();
-        if let (Some(a), Some(obj)) = (backend.adapter(), v.as_object_mut()) {
-            obj.insert("adapter".into(), serde_json::to_value(a).unwrap_or_default());
-        }
-        std::fs::write(&p, serde_json::to_string_pretty(&v).unwrap_or_default()).map_err(|e| Error::io(&p, e))?;
+        write_json(&o.join("summary.json"), &summary_json(&summary, backend))?;
     }
     Ok(summary)
+}
+
+/// A summary as summary.json holds it: its fields, and the GPU adapter when there is one.
+pub fn summary_json(summary: &Summary, backend: &Backend) -> serde_json::Value {
+    let mut v = serde_json::json!(summary);
+    if let (Some(a), Some(obj)) = (backend.adapter(), v.as_object_mut()) {
+        obj.insert("adapter".into(), serde_json::json!(a));
+    }
+    v
 }

@@ -7,9 +7,9 @@
 
 use super::builtins::BUILTINS;
 use super::layout::{HistLayout, NONE, WORKGROUP_SIZE};
-use crate::agent::policy::Action;
 use crate::error::Error;
 use crate::fdm::ir::{BinFn, ForceAxes, Frame, IntegrationRule, Model, Op, Slot, Table, UnFn};
+use crate::task::actions::Action;
 use std::fmt::Write;
 
 /// The fixed shaders, in the order they are concatenated (names as in `shaders/`).
@@ -96,11 +96,12 @@ impl TaskSpec {
         }
     }
 
-    /// The task of a training set-up, for agents of up to `hidden_max` hidden nodes.
-    pub fn from_setup(setup: &crate::train::trainer::Setup, hidden_max: usize) -> Self {
+    /// The task of a world, for agents of up to `hidden_max` hidden nodes.
+    pub fn from_world(world: &crate::task::World, hidden_max: usize) -> Self {
+        use crate::task::config::CostKind;
         use crate::task::observation::VARIABLES;
-        let m = &setup.model;
-        let ranges = setup.observer.ranges();
+        let m = &world.model;
+        let ranges = world.observer.ranges();
         let mut t = TaskSpec::none();
         for (i, v) in VARIABLES.iter().enumerate() {
             t.obs_slot[i] = m.slot(v.property).unwrap_or(crate::fdm::props::b::SIM_TIME);
@@ -108,20 +109,20 @@ impl TaskSpec {
             t.obs_lo[i] = ranges[i][0];
             t.obs_hi[i] = ranges[i][1];
         }
-        t.tableau = setup.tableau.clone();
+        t.tableau = world.tableau.clone();
         t.hidden_max = hidden_max.max(1) as u32;
-        let e = &setup.envelope;
+        let e = &world.envelope;
         t.alpha_deg = e.alpha_deg;
         t.beta_deg = e.beta_deg;
         t.mach = e.mach;
         t.floor_ft = e.floor_ft;
         t.ceiling_ft = e.ceiling_ft;
-        let c = &setup.cfg.cost;
-        t.cost_kind = match c.kind.as_str() {
-            "momentum" => 1,
-            "integral" => 2,
-            "waypoints" => 3,
-            _ => 0,
+        let c = &world.cost;
+        t.cost_kind = match c.kind {
+            CostKind::Table3 => 0,
+            CostKind::Momentum => 1,
+            CostKind::Integral => 2,
+            CostKind::Waypoints => 3,
         };
         t.g_h = c.g_h as f32;
         t.h_tol = c.h_tol_ft as f32;
@@ -131,7 +132,7 @@ impl TaskSpec {
         t.integral_gain = c.integral_gain as f32;
         t.waypoint_s = c.waypoint_seconds as f32;
         t.shaping_weight = c.shaping_weight as f32;
-        let task = &setup.cfg.task;
+        let task = &world.task;
         t.target_h = task.target_altitude_ft as f32;
         t.target_m = task.target_mach as f32;
         t.start_h = task.start_altitude_ft as f32;

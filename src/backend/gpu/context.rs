@@ -1,7 +1,7 @@
 //! The wgpu device, set up once and shared (wgpu's hello_compute pattern): instance,
 //! adapter enumeration and choice, device with the adapter's own limits.
 
-use crate::backend::AdapterDesc;
+use crate::backend::adapter::{name_matches, AdapterDesc};
 use crate::error::Error;
 
 /// A device and its queue, with the adapter it came from.
@@ -45,7 +45,7 @@ pub fn describe(a: &wgpu::Adapter) -> AdapterDesc {
 pub fn pick(all: &[wgpu::Adapter], name: Option<&str>, allow_software: bool) -> Option<wgpu::Adapter> {
     let ok = |a: &wgpu::Adapter| allow_software || !describe(a).is_software();
     if let Some(n) = name {
-        return all.iter().find(|a| super::super::name_matches(&a.get_info().name, n) && ok(a)).cloned();
+        return all.iter().find(|a| name_matches(&a.get_info().name, n) && ok(a)).cloned();
     }
     let rank = |a: &wgpu::Adapter| match a.get_info().device_type {
         wgpu::DeviceType::DiscreteGpu => 0,

@@ -1,5 +1,5 @@
-//! Whole trials of agent pilots on the GPU: the twin of `train::trainer::fly` for
-//! `Pilot::Agents`. Weights and masks go up once per trial; every decision of every agent
+//! Whole trials of agent pilots on the GPU: the twin of `backend::cpu::fly` for
+//! `Pilots::Nets` (fixed baseline pilots fly on the CPU executor). Weights and masks go up once per trial; every decision of every agent
 //! (observe, Q-network, ε-greedy, controls, 12 frames, cost, termination) runs on the device
 //! without a round trip; the history (scaled and raw observation, Q-values, hidden
 //! activations, action, explored flag, cost, shaping, altitude and Mach, validity) comes back
@@ -9,10 +9,12 @@ use super::batch::{bind, Entry, GpuBatch};
 use super::codegen::TaskSpec;
 use super::context::GpuContext;
 use super::layout::{end_of_code, AgentParams, HistLayout, Params, RollState};
+use crate::backend::cpu;
+use crate::backend::history::{Episode, Step};
+use crate::backend::rollout::{Flights, Flown, NetPilot, Pilots, Rollout};
 use crate::error::Error;
-use crate::fdm::cpu::DT;
 use crate::task::observation::N;
-use crate::train::trainer::{Agent, Episode, Rollout, Setup, Step};
+use crate::task::World;
 use std::sync::Arc;
 
 /// Default history budget (MiB): the device memory one chunk of history rows may use
@@ -52,18 +54,18 @@ impl GpuRollout {
         }
     }
 
-    fn batch_for(&mut self, setup: &Setup, n: usize, hidden_max: usize) -> Result<&mut GpuBatch, Error> {
-        let task = TaskSpec::from_setup(setup, hidden_max);
-        let fits = self.batch.as_ref().is_some_and(|b| b.n == n && b.task == task && Arc::ptr_eq(&b.model, &setup.model));
+    fn batch_for(&mut self, world: &World, n: usize, hidden_max: usize) -> Result<&mut GpuBatch, Error> {
+        let task = TaskSpec::from_world(world, hidden_max);
+        let fits = self.batch.as_ref().is_some_and(|b| b.n == n && b.task == task && Arc::ptr_eq(&b.model, &world.model));
         if !fits {
-            let mut b = GpuBatch::new(self.ctx.clone(), setup.model.clone(), n, task)?;
+            let mut b = GpuBatch::new(self.ctx.clone(), world.model.clone(), n, task)?;
             b.prepare(&[Entry::Reset, Entry::Rollout])?;
             self.batch = Some(b);
             self.starts_written.clear();
         }
         let b = self.batch.as_mut().expect("batch was just made");
-        // Setups sharing a model may differ in their starts (sweep members of other seeds).
-        let flat: Vec<f32> = setup.starts.iter().flat_map(|s| s.iter().copied()).collect();
+        // Worlds sharing a model may differ in their starts (sweep members of other seeds).
+        let flat: Vec<f32> = world.starts.iter().flat_map(|s| s.iter().copied()).collect();
         if flat != self.starts_written {
             b.ensure(bind::STARTS, (flat.len() * 4) as u64)?;
             b.write_words(bind::STARTS, 0, bytemuck::cast_slice(&flat));
@@ -73,8 +75,8 @@ impl GpuRollout {
     }
 }
 
-/// The weights, masks and parameters of every agent, packed for NET and AG.
-fn pack_agents(agents: &[Agent]) -> (Vec<AgentParams>, Vec<f32>) {
+/// The weights, masks and parameters of every pilot, packed for NET and AG.
+fn pack_agents(agents: &[NetPilot]) -> (Vec<AgentParams>, Vec<f32>) {
     let mut net = Vec::new();
     let mut params = Vec::with_capacity(agents.len());
     for a in agents {
@@ -85,7 +87,6 @@ fn pack_agents(agents: &[Agent]) -> (Vec<AgentParams>, Vec<f32>) {
         net.extend_from_slice(&q.w2);
         let mask_off = net.len() as u32;
         net.extend(q.mask.iter().map(|m| if *m { 1.0f32 } else { 0.0 }));
-        let p = &a.cfg.policy;
         params.push(AgentParams {
             w1_off,
             w2_off,
@@ -93,11 +94,11 @@ fn pack_agents(agents: &[Agent]) -> (Vec<AgentParams>, Vec<f32>) {
             hidden: q.hidden as u32,
             outputs: q.outputs as u32,
             output_bias: q.output_bias as u32,
-            seed: a.cfg.seed as u32,
-            index: a.index as u32,
-            epsilon: p.epsilon as f32,
-            eval_epsilon: p.eval_epsilon as f32,
-            explore_hold: p.explore_hold as u32,
+            seed: a.seed,
+            index: a.index,
+            epsilon: a.epsilon,
+            eval_epsilon: a.eval_epsilon,
+            explore_hold: a.explore_hold as u32,
             _pad: 0,
         });
     }
@@ -105,10 +106,27 @@ fn pack_agents(agents: &[Agent]) -> (Vec<AgentParams>, Vec<f32>) {
 }
 
 impl Rollout for GpuRollout {
-    fn fly_agents(
+    /// Flies agent pilots on the device; fixed pilots (hold trim, the proportional
+    /// controller) fly on the CPU executor.
+    fn fly(&mut self, world: &World, pilots: &Pilots, flights: &Flights) -> Result<Flown, Error> {
+        match pilots {
+            Pilots::Nets { nets, eval, trial } => {
+                let (episodes, transfer_s) = self.fly_nets(world, nets, &flights.start_of, &flights.pilot_of, *eval, *trial)?;
+                Ok(Flown { episodes, transfer_s })
+            }
+            _ => Ok(Flown { episodes: cpu::fly(world, pilots, flights), transfer_s: 0.0 }),
+        }
+    }
+}
+
+impl GpuRollout {
+    /// Flight `i` from `world.starts[start_of[i]]` by `agents[agent_of[i]]` (ε of training,
+    /// or of evaluation when `eval`; `trial` is the counter of the ε-greedy draws). Returns
+    /// the episodes and the seconds spent moving the history back from the device.
+    fn fly_nets(
         &mut self,
-        setup: &Setup,
-        agents: &[Agent],
+        world: &World,
+        agents: &[NetPilot],
         start_of: &[usize],
         agent_of: &[usize],
         eval: bool,
@@ -118,21 +136,20 @@ impl Rollout for GpuRollout {
         if n == 0 {
             return Ok((Vec::new(), 0.0));
         }
-        let cfg = &setup.cfg;
         let hidden_max = agents.iter().map(|a| a.net.hidden).max().unwrap_or(1);
-        let actions = setup.tableau.len();
+        let actions = world.tableau.len();
         if agents.iter().any(|a| a.net.inputs != N || a.net.outputs != actions) {
             return Err(Error::Config("GPU rollout: every network must have 16 inputs and one output per action".into()));
         }
         let budget = self.history_budget;
         let dpd = self.decisions_per_dispatch.max(1);
         let max_binding = self.ctx.limits.max_storage_buffer_binding_size as usize;
-        let b = self.batch_for(setup, n, hidden_max)?;
+        let b = self.batch_for(world, n, hidden_max)?;
         let hl: HistLayout = b.task.hist();
         let stride = hl.stride() as usize;
         let fstride = hl.final_stride() as usize;
-        let steps_total = cfg.steps_per_trial();
-        let frames = cfg.frames_per_decision();
+        let steps_total = world.steps_per_trial();
+        let frames = world.frames_per_decision();
         let row_bytes = n * stride * 4;
         let finals_words = n * fstride;
         let room = budget.min(max_binding).saturating_sub(finals_words * 4);
@@ -148,17 +165,17 @@ impl Rollout for GpuRollout {
         let roll: Vec<RollState> =
             (0..n).map(|i| RollState { agent: agent_of[i] as u32, start: start_of[i] as u32, ..Default::default() }).collect();
         b.write_words(bind::ROLL, 0, bytemuck::cast_slice(&roll));
-        let decision_dt = (frames as f64 * DT as f64) as f32;
+        let decision_dt = world.decision_dt() as f32;
         let base = Params {
             frames: frames as u32,
             steps_total: steps_total as u32,
             eval: eval as u32,
             trial,
             decision_dt,
-            gamma: cfg.learning.gamma as f32,
+            gamma: world.shaping_gamma as f32,
             hist_stride: stride as u32,
             final_base: final_base as u32,
-            n_starts: setup.starts.len() as u32,
+            n_starts: world.starts.len() as u32,
             ..b.params
         };
         b.dispatch(Entry::Reset, &base)?;

@@ -46,20 +46,19 @@ fn compacted_lanes_fly_bit_for_bit_as_before() {
 /// agent the episode it flies alone.
 #[test]
 fn a_packed_trial_flies_each_agent_as_alone() {
-    use ftma::train::config::TrainConfig;
-    use ftma::train::trainer::{fly, Agent, Pilot, Setup};
-    let smoke = include_str!("../configs/smoke.toml");
+    use ftma::backend::{cpu, Flights};
+    use ftma::config::TrainConfig;
+    use ftma::train::agent::pilots;
+    use ftma::train::{Agent, Setup};
+    let smoke = include_str!("../../configs/smoke.toml");
     let cfg = TrainConfig::resolve(Some(("configs/smoke.toml", smoke)), &["agents=4".into(), "backend=cpu".into()]).unwrap();
     let setup = Setup::new(cfg).unwrap();
     let agents: Vec<Agent> = (0..4).map(|i| Agent::new(i, &setup)).collect();
-    let starts: Vec<&[f32]> = (0..4).map(|_| setup.starts[0].as_slice()).collect();
     for trial in 0..3 {
-        let mut packed = Batch::new(setup.model.clone(), 4);
-        let together = fly(&setup, &mut packed, &starts, &Pilot::Agents { agents: &agents, eval: false, trial }, &|i| i);
+        let together = cpu::fly(&setup.world, &pilots(&agents, false, trial), &Flights::one_each(4));
         let lengths: Vec<usize> = together.iter().map(|e| e.steps.len()).collect();
         for a in 0..4 {
-            let mut one = Batch::new(setup.model.clone(), 1);
-            let alone = fly(&setup, &mut one, &starts[..1], &Pilot::Agents { agents: &agents[a..a + 1], eval: false, trial }, &|_| 0);
+            let alone = cpu::fly(&setup.world, &pilots(&agents[a..a + 1], false, trial), &Flights::one_each(1));
             let first = together[a].steps.iter().zip(&alone[0].steps).position(|(p, q)| p != q);
             assert!(together[a] == alone[0], "trial {trial}, agent {a} (lengths {lengths:?}): first differing step {first:?}");
         }

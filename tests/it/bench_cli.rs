@@ -1,7 +1,7 @@
 //! `ftma bench train` and `ftma bench sweep` on configs/smoke.toml: their JSON schemas, the
 //! time split adding up, and the learner/rollout ratio the GPU issue reads.
 
-mod common;
+use crate::common;
 
 use std::process::Command;
 

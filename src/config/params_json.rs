@@ -52,7 +52,7 @@ fn to_toml(v: &serde_json::Value) -> Option<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::train::config::TrainConfig;
+    use crate::config::train_config::TrainConfig;
 
     #[test]
     fn json_params_resolve_like_the_same_sets() {

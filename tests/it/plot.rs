@@ -1,7 +1,7 @@
 //! `ftma plot` on a training run directory and on a sweep directory writes non-empty PNG and
 //! SVG figures; `ftma eval --acmi` writes a Tacview track.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

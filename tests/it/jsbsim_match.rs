@@ -6,9 +6,7 @@
 //! 1e-3 relative on the translational (floor 1 ft/s²) and rotational (floor 0.01 rad/s²)
 //! acceleration vectors.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use ftma::cli::{AircraftIc, FlyArgs, TrimArgs, TrimChoice};
 use ftma::fdm::state_copy;
 use std::collections::HashMap;
@@ -88,7 +86,7 @@ fn ftma_flight(aircraft: &str, alt: f32, mach: f32, controls: PathBuf, record: V
         every,
         out: PathBuf::new(),
     };
-    let f = ftma::commands::fly::simulate(&args).unwrap_or_else(|e| panic!("{aircraft}: {e}"));
+    let f = ftma::commands::fly::simulate(&args, &ftma::backend::Backend::Cpu).unwrap_or_else(|e| panic!("{aircraft}: {e}"));
     assert!(!f.diverged, "{aircraft} diverged");
     let rows = f.rows.iter().map(|(t, v)| std::iter::once(*t).chain(v.iter().map(|x| *x as f64)).collect()).collect();
     (std::iter::once("t".to_string()).chain(f.names).collect(), rows)
@@ -151,7 +149,7 @@ fn one_frame(dir: &str, aircraft: &str, alt: f32, mach: f32, frames_json: &str) 
     let model = batch.model.clone();
     state_copy::copy_state(&mut batch, 0, &frames[2].1, &frames[1].1, &frames[0].1).unwrap();
     // Controls in force for the next frame.
-    let mut sched = ftma::commands::controls::Schedule::parse(&model, &golden(dir, "controls.csv")).unwrap();
+    let mut sched = ftma::fdm::inputs::Schedule::parse(&model, &golden(dir, "controls.csv")).unwrap();
     sched.apply(&mut batch, frames[2].0 as f64 / 120.0);
     batch.run(1, ftma::fdm::cpu::Mode::RUN);
     let next = &frames[3].1;
@@ -250,7 +248,7 @@ fn debug_one_frame_f16() {
     let (mut batch, _) = ftma::commands::setup::start(&ic(&ac), TrimChoice::Full).unwrap(); // 8,000 ft / M 0.6 cases
     let model = batch.model.clone();
     state_copy::copy_state(&mut batch, 0, &frames[2], &frames[1], &frames[0]).unwrap();
-    let mut sched = ftma::commands::controls::Schedule::parse(&model, &golden(&ac, "controls.csv")).unwrap();
+    let mut sched = ftma::fdm::inputs::Schedule::parse(&model, &golden(&ac, "controls.csv")).unwrap();
     sched.apply(&mut batch, v["frames"][2]["frame"].as_f64().unwrap() / 120.0);
     batch.run(1, ftma::fdm::cpu::Mode::RUN);
     let mut diffs: Vec<(f64, String)> = vec![];

@@ -4,8 +4,8 @@
 
 #![cfg(feature = "gpu")]
 
-mod common;
-mod gpu_support;
+use crate::common;
+use crate::gpu_support;
 
 use ftma::backend::gpu::codegen::TaskSpec;
 use ftma::backend::gpu::GpuBatch;

@@ -2,7 +2,7 @@
 //! bad specs rejected before anything runs, and runs killed (SIGKILL) or stopped (SIGTERM)
 //! and rerun ending with the results of an uninterrupted run.
 
-mod common;
+use crate::common;
 
 use ftma::sweep::plan::Plan;
 use ftma::sweep::shard::{self, Shard};
@@ -434,7 +434,7 @@ fn a_sweep_killed_and_rerun_matches_an_uninterrupted_run() {
             if !f.file_name().to_string_lossy().starts_with("events.out.tfevents.") {
                 continue;
             }
-            for (step, values) in ftma::report::tensorboard::read_scalars(&f.path()).unwrap() {
+            for (step, values) in ftma::store::tensorboard::read_scalars(&f.path()).unwrap() {
                 if values.iter().any(|(t, _)| t == "train/accuracy_median") {
                     steps.insert(step);
                 }

@@ -2,8 +2,8 @@
 //! `ftma train --backend gpu` against `--backend cpu` on configs/smoke.toml (same schema,
 //! comparable learning over a few seeds), and the CPU fallback with no Vulkan driver at all.
 
-mod common;
-mod gpu_support;
+use crate::common;
+use crate::gpu_support;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -23,20 +23,20 @@ fn adapter() -> String {
 #[cfg(feature = "gpu")]
 #[test]
 fn gpu_rollout_reproduces_the_cpu_episodes() {
-    use ftma::train::trainer::{self, Agent, Pilot, Rollout, Setup};
+    use ftma::backend::{cpu, Flights, Rollout};
+    use ftma::train::agent::pilots;
+    use ftma::train::{Agent, Setup};
     let Some(ctx) = gpu_support::context_or_skip("gpu_rollout_reproduces_the_cpu_episodes") else { return };
     let text = std::fs::read_to_string(common::repo().join("configs/smoke.toml")).unwrap();
-    let mut cfg = ftma::train::config::TrainConfig::resolve(Some(("smoke.toml", &text)), &[]).unwrap();
+    let mut cfg = ftma::config::TrainConfig::resolve(Some(("smoke.toml", &text)), &[]).unwrap();
     cfg.agents = 8;
     let setup = Setup::new(cfg).unwrap();
     let agents: Vec<Agent> = (0..8).map(|i| Agent::new(i, &setup)).collect();
-    let mut batch = ftma::fdm::cpu::Batch::new(setup.model.clone(), 8);
-    let starts: Vec<&[f32]> = (0..8).map(|_| setup.starts[0].as_slice()).collect();
-    let cpu = trainer::fly(&setup, &mut batch, &starts, &Pilot::Agents { agents: &agents, eval: false, trial: 3 }, &|i| i);
+    let cpu = cpu::fly(&setup.world, &pilots(&agents, false, 3), &Flights::one_each(8));
     let mut r = ftma::backend::gpu::GpuRollout::new(ctx);
     r.decisions_per_dispatch = 7;
     r.history_budget = 64 << 10; // force several history chunks
-    let (gpu, _) = r.fly_agents(&setup, &agents, &[0; 8], &(0..8).collect::<Vec<_>>(), false, 3).unwrap();
+    let gpu = r.fly(&setup.world, &pilots(&agents, false, 3), &Flights::one_each(8)).unwrap().episodes;
     assert!(r.last_chunk_decisions < setup.cfg.steps_per_trial(), "the budget should force chunks");
     let (mut same_prefix, mut total, mut dq, mut dx, mut dc, mut ends) = (0usize, 0usize, 0.0f32, 0.0f32, 0.0f64, 0);
     for (c, g) in cpu.iter().zip(&gpu) {

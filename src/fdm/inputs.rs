@@ -1,5 +1,6 @@
-//! Controls files: `t,<property>,...` CSV whose rows hold from their `t` on, and the
-//! resolution of property names to the slots a write reaches.
+//! What a user writes into a flight: property names resolved to the slots a write reaches
+//! ([`writable_slots`]: initial properties, controls columns), and controls files
+//! (`t,<property>,...` CSV whose rows hold from their `t` on: [`Schedule`]).
 
 use crate::error::Error;
 use crate::fdm::cpu::Batch;
@@ -89,6 +90,29 @@ impl Schedule {
             rows.push((t, vals));
         }
         Ok(Schedule { names, columns, rows, next: 0 })
+    }
+
+    /// The frames (1-based) before which a row comes into force, with that row, for a flight
+    /// of `frames` frames at JSBSim's 120 Hz: frame `k` runs at t = (k − 1)·dt, and the last
+    /// row with row.t ≤ t is applied before it ([`Schedule::apply`]'s rule, precomputed).
+    pub fn changes(&self, frames: usize) -> Vec<(usize, usize)> {
+        let mut out = Vec::new();
+        let mut next = 0;
+        for k in 1..=frames {
+            let t = (k - 1) as f64 * crate::fdm::cpu::DT as f64;
+            let mut current = None;
+            while next < self.rows.len() && self.rows[next].0 <= t + 1e-9 {
+                current = Some(next);
+                next += 1;
+            }
+            if let Some(r) = current {
+                out.push((k, r));
+            }
+            if next == self.rows.len() {
+                break;
+            }
+        }
+        out
     }
 
     /// Applies the row in force at time `t` (the last row with row.t ≤ t) to every

@@ -1,7 +1,5 @@
-//! Messages on stderr (stdout carries results only): plain lines, or with
-//! `--log-format json` (or `FTMA_LOG_FORMAT=json`) one JSON object per line,
-//! `{"ts": "<UTC RFC 3339>", "level": "info|warn|error|progress", "msg": "..."}`, for log
-//! collectors on clusters. Progress then comes as `progress` lines, never refreshed in place.
+//! The messages themselves: one per line on stderr, as text or as JSON lines, and the progress
+//! line refreshed in place.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -23,7 +21,7 @@ pub fn json() -> bool {
 /// ended first; errors read `error: ...`).
 pub fn emit(level: &str, msg: &str) {
     if json() {
-        let line = serde_json::json!({"ts": crate::train::meta::utc_now(), "level": level, "msg": msg});
+        let line = serde_json::json!({"ts": super::clock::utc_now(), "level": level, "msg": msg});
         eprintln!("{line}");
     } else {
         end_bar();

@@ -2,7 +2,7 @@
 //! keys, meta.json, checkpoints that `ftma eval` loads, determinism (golden hash), bad
 //! configs; `ftma config show`.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -54,12 +54,12 @@ fn config_show_prints_the_resolved_config_with_sources() {
     assert_eq!(code, Some(0), "{err}");
     assert!(text.lines().any(|l| l.starts_with("learning.lambda = 0.5") && l.ends_with("# --set (default 0.7)")), "{text}");
     assert!(text.lines().any(|l| l.starts_with("trials = 6") && l.contains("smoke.toml")), "{text}");
-    let direct = ftma::train::config::TrainConfig::resolve(
+    let direct = ftma::config::TrainConfig::resolve(
         Some(("smoke", &std::fs::read_to_string(&smoke).unwrap())),
         &["learning.lambda=0.5".to_string()],
     )
     .unwrap();
-    let again = ftma::train::config::TrainConfig::resolve(Some(("shown", &text)), &[]).unwrap();
+    let again = ftma::config::TrainConfig::resolve(Some(("shown", &text)), &[]).unwrap();
     assert_eq!(again, direct);
     // --params-json (Optuna's `ask` output as it is) sits between the file and --set.
     let asked = r#"{"number": 0, "params": {"learning.lambda": 0.4, "network.hidden": 12}}"#;
@@ -116,7 +116,7 @@ fn tensorboard_scalars_are_the_metrics_population_statistics() {
         .filter(|p| p.file_name().unwrap().to_string_lossy().starts_with("events.out.tfevents."))
         .collect();
     assert_eq!(files.len(), 1, "one event file");
-    let events = ftma::report::tensorboard::read_scalars(&files[0]).unwrap();
+    let events = ftma::store::tensorboard::read_scalars(&files[0]).unwrap();
     let value = |step: i64, tag: &str| {
         events.iter().filter(|(s, _)| *s == step).flat_map(|(_, v)| v.iter()).find(|(t, _)| t == tag).map(|(_, x)| *x)
     };
@@ -131,7 +131,7 @@ fn tensorboard_scalars_are_the_metrics_population_statistics() {
             .map(|c| c[8].parse().unwrap())
             .collect();
         assert_eq!(acc.len(), 2);
-        let want = ftma::train::metrics::median(&acc) as f32;
+        let want = ftma::stats::median(&acc) as f32;
         assert_eq!(value(trial, "train/accuracy_median"), Some(want), "trial {trial}");
     }
     // The evaluation and the baselines one step past the last trial.

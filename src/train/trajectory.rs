@@ -1,9 +1,9 @@
-//! Evaluation outputs: trajectory CSVs (t, the 16 variables unscaled, action, Q-values,
+//! Trajectory CSVs (t, the 16 variables unscaled, action, Q-values,
 //! cost) of evaluation and baseline flights.
 
+use crate::backend::Episode;
 use crate::error::Error;
 use crate::task::observation::VARIABLES;
-use crate::train::trainer::Episode;
 use std::io::Write;
 use std::path::Path;
 

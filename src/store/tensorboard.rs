@@ -1,12 +1,10 @@
 //! TensorBoard scalars (`--tensorboard`): an `events.out.tfevents.*` file in the run
 //! directory, written by hand (no TensorFlow or protobuf crate). The format: a sequence of
 //! TFRecords (u64 little-endian length, its masked CRC-32C, the bytes, their masked CRC-32C),
-//! each an `Event` protobuf: first `file_version = "brain.Event:2"`, then one event per trial
-//! with `wall_time`, `step` (the trial) and a `Summary` of `simple_value` scalars. Tags are
-//! population statistics per trial (`train/accuracy_median`, `train/return_mean`, ...) and,
-//! after training, the evaluation and baselines (`eval/...`, `pcontrol/...`, `noop/...`).
+//! each an `Event` protobuf: first `file_version = "brain.Event:2"`, then one event per step
+//! with `wall_time`, `step` and a `Summary` of `simple_value` scalars. This file knows only
+//! (tag, step, value); which statistics of a run become scalars is `train::scalars`'s.
 
-use crate::train::metrics::{mean, median, TrialMetrics};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -14,8 +12,6 @@ use std::path::{Path, PathBuf};
 pub struct EventWriter {
     file: std::io::BufWriter<std::fs::File>,
     path: PathBuf,
-    /// The step given to rows that are not training trials (one past the last trial seen).
-    next_step: i64,
 }
 
 impl EventWriter {
@@ -29,20 +25,13 @@ impl EventWriter {
         static FILES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
         let k = FILES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let path = dir.join(format!("events.out.tfevents.{secs}.{host}.{}.{k}.ftma", std::process::id()));
-        let mut w = EventWriter { file: std::io::BufWriter::new(std::fs::File::create(&path)?), path, next_step: 0 };
+        let mut w = EventWriter { file: std::io::BufWriter::new(std::fs::File::create(&path)?), path };
         let mut event = Vec::new();
         put_double(&mut event, 1, wall_time());
         put_bytes(&mut event, 3, b"brain.Event:2");
         w.record(&event)?;
         w.file.flush()?;
         Ok(w)
-    }
-
-    /// Gives rows that are not training trials step `step` (until a later trial is seen):
-    /// for a writer that only gets a run's evaluation.
-    pub fn starting_at(mut self, step: i64) -> Self {
-        self.next_step = step;
-        self
     }
 
     /// The file written.
@@ -67,24 +56,6 @@ impl EventWriter {
         self.file.flush()
     }
 
-    /// Writes the statistics of one batch of metrics rows (one trial of every agent, or the
-    /// evaluation): training rows at their trial, other rows one step past the last trial.
-    pub fn rows(&mut self, rows: &[TrialMetrics]) -> std::io::Result<()> {
-        let train: Vec<&TrialMetrics> = rows.iter().filter(|r| r.kind == "train").collect();
-        if let Some(step) = train.iter().map(|r| r.trial as i64).max() {
-            self.scalars(step, &statistics("train", &train))?;
-            self.next_step = self.next_step.max(step + 1);
-        }
-        let mut kinds: Vec<&str> = rows.iter().map(|r| r.kind.as_str()).filter(|k| *k != "train").collect();
-        kinds.sort_unstable();
-        kinds.dedup();
-        for kind in kinds {
-            let of: Vec<&TrialMetrics> = rows.iter().filter(|r| r.kind == kind).collect();
-            self.scalars(self.next_step, &statistics(kind, &of))?;
-        }
-        Ok(())
-    }
-
     fn record(&mut self, data: &[u8]) -> std::io::Result<()> {
         let len = (data.len() as u64).to_le_bytes();
         self.file.write_all(&len)?;
@@ -92,35 +63,6 @@ impl EventWriter {
         self.file.write_all(data)?;
         self.file.write_all(&masked_crc(data).to_le_bytes())
     }
-}
-
-/// Population statistics of `rows` under `prefix/`. Non-finite values (ξ of a trial with no
-/// steps) are left out of a tag rather than written as NaN.
-pub fn statistics(prefix: &str, rows: &[&TrialMetrics]) -> Vec<(String, f32)> {
-    let col = |f: &dyn Fn(&TrialMetrics) -> f64| rows.iter().map(|r| f(r)).filter(|x| x.is_finite()).collect::<Vec<f64>>();
-    let ended = rows.iter().filter(|r| r.end != "time_limit").count() as f64;
-    let captured = rows.iter().filter(|r| r.captured).count() as f64;
-    let n = rows.len().max(1) as f64;
-    let mut out = vec![];
-    let mut both = |name: &str, v: Vec<f64>| {
-        if !v.is_empty() {
-            out.push((format!("{prefix}/{name}_mean"), mean(&v) as f32));
-            out.push((format!("{prefix}/{name}_median"), median(&v) as f32));
-        }
-    };
-    both("accuracy", col(&|r| r.accuracy));
-    both("xi", col(&|r| r.xi_mean));
-    both("steps", col(&|r| r.steps as f64));
-    both("return", col(&|r| r.mc_return));
-    both("q0", col(&|r| r.q0));
-    both("total_cost", col(&|r| r.total_cost));
-    both("final_abs_dh_ft", col(&|r| r.final_abs_dh_ft));
-    both("final_abs_dmach", col(&|r| r.final_abs_dmach));
-    both("seconds_in_tolerance", col(&|r| r.seconds_in_tolerance));
-    both("explore_fraction", col(&|r| r.explore_fraction));
-    out.push((format!("{prefix}/crash_or_departure_fraction"), (ended / n) as f32));
-    out.push((format!("{prefix}/captured_fraction"), (captured / n) as f32));
-    out
 }
 
 fn wall_time() -> f64 {

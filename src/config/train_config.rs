@@ -1,0 +1,212 @@
+//! [`TrainConfig`], the whole training configuration: its sections, built-in defaults and
+//! range checks (serde checks keys and enum values as it reads a file).
+
+use super::es::EsConfig;
+use super::sections::{AircraftConfig, Algorithm, EvalConfig, LearningConfig, NetworkConfig, PolicyConfig};
+use crate::agent::ga::GaParams;
+use crate::error::Error;
+use crate::task::config::{CostConfig, ObservationConfig, TaskConfig};
+use serde::{Deserialize, Serialize};
+
+/// The whole training configuration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrainConfig {
+    /// Master seed of weights, GA, exploration and evaluation starts (default: 1).
+    pub seed: u64,
+    /// Independent agents trained together, one aircraft instance each (default: 8).
+    pub agents: usize,
+    /// Training trials per agent (default: 1495, the seed paper's).
+    pub trials: usize,
+    /// Executor: "auto", "cpu" or "gpu" (default: "auto"); see [`BackendChoice`].
+    pub backend: BackendChoice,
+    pub aircraft: AircraftConfig,
+    pub task: TaskConfig,
+    pub cost: CostConfig,
+    pub observation: ObservationConfig,
+    pub network: NetworkConfig,
+    pub learning: LearningConfig,
+    pub ga: GaParams,
+    pub policy: PolicyConfig,
+    pub eval: EvalConfig,
+    /// The proportional-controller baseline's gains.
+    pub baseline: crate::task::baselines::PGains,
+    /// Evolution-strategy settings (used when `learning.algorithm = "es"`).
+    pub es: EsConfig,
+}
+
+/// Which executor runs the trials (`backend`, `--backend`): `auto` takes a hardware GPU when
+/// one is found and the CPU executor otherwise; `gpu` insists on an adapter (a software one
+/// too); `cpu` never touches wgpu.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum BackendChoice {
+    Auto,
+    Cpu,
+    Gpu,
+}
+
+impl Default for TrainConfig {
+    fn default() -> Self {
+        TrainConfig {
+            seed: 1,
+            agents: 8,
+            trials: 1495,
+            backend: BackendChoice::Auto,
+            aircraft: AircraftConfig::default(),
+            task: TaskConfig::default(),
+            cost: CostConfig::default(),
+            observation: ObservationConfig::default(),
+            network: NetworkConfig::default(),
+            learning: LearningConfig::default(),
+            ga: GaParams::default(),
+            policy: PolicyConfig::default(),
+            eval: EvalConfig::default(),
+            baseline: crate::task::baselines::PGains::default(),
+            es: EsConfig::default(),
+        }
+    }
+}
+
+impl TrainConfig {
+    /// Checks every value's range; the error names the key. (Negated comparisons reject NaN.)
+    #[allow(clippy::neg_cmp_op_on_partial_ord, reason = "a negated comparison also rejects NaN")]
+    pub fn validate(&self) -> Result<(), Error> {
+        let bad = |key: &str, why: String| Err(Error::invalid(key, why));
+        let unit = |key: &str, v: f64| if (0.0..=1.0).contains(&v) { Ok(()) } else { bad(key, format!("{v} is outside [0, 1]")) };
+        unit("learning.lambda", self.learning.lambda)?;
+        unit("policy.epsilon", self.policy.epsilon)?;
+        unit("policy.eval_epsilon", self.policy.eval_epsilon)?;
+        unit("network.momentum", self.network.momentum)?;
+        unit("network.p_connect", self.network.p_connect)?;
+        unit("ga.replace_fraction", self.ga.replace_fraction as f64)?;
+        unit("ga.crossover", self.ga.crossover as f64)?;
+        unit("ga.mutation", self.ga.mutation as f64)?;
+        if !(self.learning.gamma > 0.0 && self.learning.gamma <= 1.0) {
+            return bad("learning.gamma", format!("{} is outside (0, 1]", self.learning.gamma));
+        }
+        if !(self.network.learning_rate > 0.0 && self.network.learning_rate.is_finite()) {
+            return bad("network.learning_rate", format!("{} must be > 0", self.network.learning_rate));
+        }
+        if self.agents == 0 {
+            return bad("agents", "must be at least 1".into());
+        }
+        if self.trials == 0 {
+            return bad("trials", "must be at least 1".into());
+        }
+        if self.network.hidden == 0 {
+            return bad("network.hidden", "must be at least 1".into());
+        }
+        if self.learning.algorithm == Algorithm::Es {
+            self.es.validate()?;
+        }
+        if !(self.policy.stick_step > 0.0 || self.policy.throttle_step > 0.0) {
+            return bad("policy.stick_step", "the tableau's steps are all zero: it has no actions".into());
+        }
+        let frames = 120.0 / self.task.decision_hz;
+        if !(frames >= 1.0 && (frames - frames.round()).abs() < 1e-9) {
+            return bad("task.decision_hz", format!("{} does not divide 120 Hz into whole frames", self.task.decision_hz));
+        }
+        if !(self.task.trial_seconds > 0.0) {
+            return bad("task.trial_seconds", "must be > 0".into());
+        }
+        if self.cost.h_tol_ft <= 0.0 || self.cost.m_tol <= 0.0 {
+            return bad("cost.h_tol_ft", "tolerances must be > 0".into());
+        }
+        if let Some(s) = self.learning.reward_scale {
+            if !(s > 0.0) {
+                return bad("learning.reward_scale", format!("{s} must be > 0"));
+            }
+        }
+        unit("learning.advantage_alpha", self.learning.advantage_alpha)?;
+        if self.learning.teacher_margin < 0.0 {
+            return bad("learning.teacher_margin", "must be >= 0".into());
+        }
+        if self.learning.teacher_lessons > 0 && self.learning.teacher_flights == 0 {
+            return bad("learning.teacher_flights", "teacher lessons need at least one teacher flight".into());
+        }
+        if self.learning.replay_passes == 0 {
+            return bad("learning.replay_passes", "must be at least 1".into());
+        }
+        if self.policy.explore_hold == 0 {
+            return bad("policy.explore_hold", "must be at least 1".into());
+        }
+        for (k, r) in &self.observation.ranges {
+            if !crate::task::observation::VARIABLES.iter().any(|v| v.name == k) {
+                return bad(&format!("observation.ranges.{k}"), "unknown variable".into());
+            }
+            if !(r[1] > r[0]) {
+                return bad(&format!("observation.ranges.{k}"), format!("{r:?} is not an increasing range"));
+            }
+        }
+        Ok(())
+    }
+
+    /// Frames per decision.
+    pub fn frames_per_decision(&self) -> usize {
+        self.task.frames_per_decision()
+    }
+
+    /// Decisions per trial.
+    pub fn steps_per_trial(&self) -> usize {
+        self.task.steps_per_trial()
+    }
+
+    /// The resolved configuration as TOML.
+    pub fn to_toml(&self) -> Result<String, Error> {
+        toml::to_string(self).map_err(|e| Error::Serialize { what: "the training configuration".into(), message: e.to_string() })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_validate_and_set_overrides() {
+        let c =
+            TrainConfig::resolve(None, &["learning.lambda=0.5".into(), "network.hidden=12".into(), "aircraft.name=T38".into()]).unwrap();
+        assert_eq!(c.learning.lambda, 0.5);
+        assert_eq!(c.network.hidden, 12);
+        assert_eq!(c.aircraft.name, "T38");
+        assert_eq!(c.frames_per_decision(), 12);
+        assert_eq!(c.steps_per_trial(), 1200);
+    }
+
+    #[test]
+    fn bad_configs_name_the_key() {
+        let e =
+            |sets: &[&str]| TrainConfig::resolve(None, &sets.iter().map(|s| s.to_string()).collect::<Vec<_>>()).unwrap_err().to_string();
+        assert!(e(&["learning.lambda=1.5"]).contains("learning.lambda"));
+        assert!(e(&["policy.epsilon=-0.1"]).contains("policy.epsilon"));
+        assert!(e(&["network.learning_rate=0"]).contains("network.learning_rate"));
+        assert!(e(&["policy.tableau=none"]).contains("policy.tableau"));
+        assert!(e(&["network.hiden=3"]).contains("hiden"));
+        assert!(e(&["learning.algorithm=ppo"]).contains("learning.algorithm"));
+        assert!(e(&["learning.algorithm=es", "es.sigma=0"]).contains("es.sigma"));
+        assert!(e(&["learning.algorithm=es", "es.fitness=speed"]).contains("es.fitness"));
+        let f = TrainConfig::resolve(Some(("x.toml", "[learning]\nlamda = 0.3\n")), &[]).unwrap_err().to_string();
+        assert!(f.contains("lamda"), "{f}");
+    }
+
+    #[test]
+    fn the_default_file_lists_the_built_in_defaults() {
+        let text = include_str!("../../configs/default.toml");
+        let from_file = TrainConfig::resolve(Some(("configs/default.toml", text)), &[]).unwrap();
+        assert_eq!(from_file, TrainConfig::default());
+        // Every key is written out (the commented-out optional ones aside).
+        let value: toml::Value = toml::from_str(text).unwrap();
+        let full = toml::Value::try_from(TrainConfig::default()).unwrap();
+        for (section, body) in full.as_table().unwrap() {
+            match body.as_table() {
+                Some(t) => {
+                    for key in t.keys() {
+                        let present = value.get(section).and_then(|s| s.get(key)).is_some();
+                        assert!(present, "configs/default.toml lacks {section}.{key}");
+                    }
+                }
+                None => assert!(value.get(section).is_some(), "configs/default.toml lacks {section}"),
+            }
+        }
+    }
+}

@@ -1,0 +1,152 @@
+//! A sweep member's directory: where it is, whether it is complete, its metrics files
+//! (appended to and flushed every trial; read back exactly on a resume) and its meta.json.
+
+use crate::backend::Backend;
+use crate::error::Error;
+use crate::store::write_atomic;
+use crate::sweep::plan::Member;
+use crate::train::meta;
+use crate::train::metrics::{metrics_json, TrialMetrics, CSV_HEADER};
+use crate::train::scalars::ScalarLog;
+use std::path::{Path, PathBuf};
+
+/// A member's directory.
+pub fn member_dir(out: &Path, id: &str) -> PathBuf {
+    out.join("members").join(id)
+}
+
+/// Whether a member's result.json says it is complete.
+pub fn is_complete(dir: &Path) -> bool {
+    std::fs::read_to_string(dir.join("result.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .is_some_and(|v| v["status"] == "complete")
+}
+
+/// Parses a metrics.csv row (written with Rust's shortest round-trip float formatting, so
+/// the values read back are exactly those written; JSON's NaN-as-null and float parsing are
+/// not exact, so the CSV is what a resume reads).
+pub fn parse_csv_row(line: &str) -> Option<TrialMetrics> {
+    let c: Vec<&str> = line.split(',').collect();
+    if c.len() != CSV_HEADER.split(',').count() {
+        return None;
+    }
+    let f = |i: usize| c[i].parse::<f64>().ok();
+    let u = |i: usize| c[i].parse::<usize>().ok();
+    let b = |i: usize| c[i].parse::<bool>().ok();
+    Some(TrialMetrics {
+        agent: u(0)?,
+        trial: u(1)?,
+        kind: c[2].to_string(),
+        start: u(3)?,
+        steps: u(4)?,
+        end: c[5].to_string(),
+        xi_mean: f(6)?,
+        xi_median: f(7)?,
+        accuracy: f(8)?,
+        q0: f(9)?,
+        mc_return: f(10)?,
+        mc_return_bootstrapped: f(11)?,
+        total_cost: f(12)?,
+        final_abs_dh_ft: f(13)?,
+        final_abs_dmach: f(14)?,
+        seconds_in_tolerance: f(15)?,
+        captured: b(16)?,
+        explore_fraction: f(17)?,
+        q_positive: b(18)?,
+        q_abs_max: f(19)?,
+    })
+}
+
+/// Reads the rows of a metrics.csv (stopping at a torn or foreign line).
+pub fn read_metrics(path: &Path) -> Vec<TrialMetrics> {
+    let Ok(text) = std::fs::read_to_string(path) else { return vec![] };
+    let mut lines = text.lines();
+    if lines.next() != Some(CSV_HEADER) {
+        return vec![];
+    }
+    lines.map_while(parse_csv_row).collect()
+}
+
+/// A member's metrics files, appended to and flushed every trial.
+pub(crate) struct Metrics {
+    jsonl: std::fs::File,
+    csv: std::fs::File,
+    dir: PathBuf,
+    tensorboard: Option<ScalarLog>,
+}
+
+impl Metrics {
+    /// Starts the files afresh with `prior` (the lines kept from an earlier run, verbatim),
+    /// and with `tensorboard` a new event file (a resumed member's earlier files stay).
+    pub(crate) fn create(dir: &Path, prior_jsonl: &[String], prior_csv: &[String], tensorboard: bool) -> Result<Self, Error> {
+        let mut j = prior_jsonl.join("\n");
+        if !j.is_empty() {
+            j.push('\n');
+        }
+        let mut c = format!("{CSV_HEADER}\n");
+        for l in prior_csv {
+            c.push_str(l);
+            c.push('\n');
+        }
+        write_atomic(&dir.join("metrics.jsonl"), &j)?;
+        write_atomic(&dir.join("metrics.csv"), &c)?;
+        let open = |name: &str| {
+            let p = dir.join(name);
+            std::fs::OpenOptions::new().append(true).open(&p).map_err(|e| Error::io(&p, e))
+        };
+        let tensorboard = match tensorboard {
+            true => Some(ScalarLog::create(dir).map_err(|e| Error::io(dir.join("events.out.tfevents.*"), e))?),
+            false => None,
+        };
+        Ok(Metrics { jsonl: open("metrics.jsonl")?, csv: open("metrics.csv")?, dir: dir.to_path_buf(), tensorboard })
+    }
+
+    /// Appends rows as `MetricsWriter` writes them.
+    pub(crate) fn write(&mut self, rows: &[TrialMetrics]) -> Result<(), Error> {
+        use std::io::Write;
+        let (mut js, mut cs) = (String::new(), String::new());
+        for r in rows {
+            js.push_str(&metrics_json(r)?);
+            js.push('\n');
+            cs.push_str(&r.csv_row());
+            cs.push('\n');
+        }
+        self.jsonl.write_all(js.as_bytes()).map_err(|e| Error::io(self.dir.join("metrics.jsonl"), e))?;
+        self.csv.write_all(cs.as_bytes()).map_err(|e| Error::io(self.dir.join("metrics.csv"), e))?;
+        if let Some(tb) = self.tensorboard.as_mut() {
+            tb.rows(rows).map_err(|e| Error::io(tb.path(), e))?;
+        }
+        Ok(())
+    }
+}
+
+/// Appends rows to a member's metrics.jsonl and metrics.csv.
+pub(crate) fn append_metrics(dir: &Path, rows: &[TrialMetrics], tensorboard: Option<usize>) -> Result<(), Error> {
+    use std::io::Write;
+    if let Some(step) = tensorboard {
+        let fail = |e| Error::io(dir.join("events.out.tfevents.*"), e);
+        ScalarLog::create(dir).map_err(fail)?.starting_at(step as i64).rows(rows).map_err(fail)?;
+    }
+    let open = |name: &str| {
+        let p = dir.join(name);
+        std::fs::OpenOptions::new().append(true).open(&p).map_err(|e| Error::io(&p, e))
+    };
+    let (mut j, mut c) = (open("metrics.jsonl")?, open("metrics.csv")?);
+    let mut js = String::new();
+    let mut cs = String::new();
+    for r in rows {
+        js.push_str(&metrics_json(r)?);
+        js.push('\n');
+        cs.push_str(&r.csv_row());
+        cs.push('\n');
+    }
+    j.write_all(js.as_bytes()).map_err(|e| Error::io(dir.join("metrics.jsonl"), e))?;
+    c.write_all(cs.as_bytes()).map_err(|e| Error::io(dir.join("metrics.csv"), e))
+}
+
+/// Writes a member's meta.json as it starts (or resumes from trial `resumed`).
+pub(crate) fn write_member_meta(dir: &Path, m: &Member, backend: &Backend, resumed: Option<usize>) -> Result<(), Error> {
+    let info = meta::RunInfo { cfg: &m.cfg, backend, member: Some(&m.id), resumed_from_trial: resumed };
+    meta::RunMeta::start(&info).write(dir)
+}

@@ -1,0 +1,19 @@
+//! The integration tests, one crate so the suite links once: the CLI end to end, the JSBSim
+//! oracle comparisons, CPU/GPU parity on lavapipe, sweeps, plots and the task's rules.
+
+mod common;
+mod gpu_support;
+
+mod bad_input;
+mod batch_compaction;
+mod bench_cli;
+mod completions;
+mod fcs_components;
+mod gpu_parity;
+mod gpu_train;
+mod jsbsim_match;
+mod layers;
+mod plot;
+mod sweep;
+mod task_rules;
+mod train_cli;
