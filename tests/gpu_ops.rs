@@ -12,7 +12,8 @@ use ftma::fdm::cpu::ops::{self, OpCtx};
 use ftma::fdm::cpu::Mode;
 use ftma::fdm::ir::{BinFn, IntegrationRule, Located, Model, Op, Quantize, SensorNoise, SlotInfo, Table, UnFn};
 use ftma::fdm::props::b;
-use ftma::rng::Pcg32;
+use ftma::rng::{Below, Pcg32, Span};
+use rand::Rng;
 use std::collections::BTreeMap;
 
 const W: usize = 64;
@@ -125,7 +126,7 @@ fn op_model() -> Builder {
     bl.push("Locate", Op::Locate { index: col.index, frac: col.frac, x: xc, axis: ax + 1 });
     bl.push("Locate", Op::Locate { index: page.index, frac: page.frac, x: xp, axis: ax + 2 });
     let mut rng = Pcg32::new(5, 5);
-    let mut vals = |n: usize| (0..n).map(|_| rng.range(-10.0, 10.0)).collect::<Vec<f32>>();
+    let mut vals = |n: usize| (0..n).map(|_| rng.sample(Span(-10.0, 10.0))).collect::<Vec<f32>>();
     let t1 = bl.m.tables.len() as u32;
     bl.m.tables.push(Table::D1 { row, values: vals(5) });
     bl.m.tables.push(Table::D2 { row, col, cols: 3, data: vals(15) });
@@ -267,10 +268,10 @@ fn random_state(m: &Model, seed: u64) -> Vec<f32> {
             x[s * W + i] = if info.constant || (s as u32) < b::COUNT {
                 info.init
             } else {
-                match rng.below(6) {
-                    0 => rng.below(4) as f32,
-                    1 => (rng.below(3) as f32) - 1.0,
-                    _ => rng.range(-3.0, 3.0),
+                match rng.sample(Below(6)) {
+                    0 => rng.sample(Below(4)) as f32,
+                    1 => (rng.sample(Below(3)) as f32) - 1.0,
+                    _ => rng.sample(Span(-3.0, 3.0)),
                 }
             };
         }

@@ -13,7 +13,8 @@
 //! the GA runs once per trial, after the replay.
 
 use crate::agent::network::{random_mask, QNet};
-use crate::rng::Pcg32;
+use crate::rng::{Below, Chance};
+use rand::Rng;
 
 /// GA settings (defaults: the seed paper's Table 2).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -82,7 +83,7 @@ impl FitnessSum {
 
 /// One steady-state generation: replaces the worst unprotected nodes by children; returns
 /// the replaced node indices. `ages` counts generations since each node was created.
-pub fn generation(net: &mut QNet, fitness: &[f64], ages: &mut [u32], p: &GaParams, rng: &mut Pcg32) -> Vec<usize> {
+pub fn generation<R: Rng + ?Sized>(net: &mut QNet, fitness: &[f64], ages: &mut [u32], p: &GaParams, rng: &mut R) -> Vec<usize> {
     let h = net.hidden;
     let n_replace = ((p.replace_fraction * h as f32).round() as usize).clamp(1, h.saturating_sub(1).max(1));
     let mut order: Vec<usize> = (0..h).filter(|&j| ages[j] >= p.protect_generations).collect();
@@ -92,10 +93,10 @@ pub fn generation(net: &mut QNet, fitness: &[f64], ages: &mut [u32], p: &GaParam
     if parents_pool.is_empty() {
         return vec![];
     }
-    let pick = |rng: &mut Pcg32| -> usize {
-        let mut best = parents_pool[rng.below(parents_pool.len() as u32) as usize];
+    let pick = |rng: &mut R| -> usize {
+        let mut best = parents_pool[rng.sample(Below(parents_pool.len() as u32))];
         for _ in 1..p.tournament.max(1) {
-            let c = parents_pool[rng.below(parents_pool.len() as u32) as usize];
+            let c = parents_pool[rng.sample(Below(parents_pool.len() as u32))];
             if fitness[c] > fitness[best] {
                 best = c;
             }
@@ -108,16 +109,16 @@ pub fn generation(net: &mut QNet, fitness: &[f64], ages: &mut [u32], p: &GaParam
         let (ma, mb) = (net.node_mask(a), net.node_mask(b));
         let n = ma.len();
         let mut child = ma.clone();
-        if rng.chance(p.crossover) && n > 1 {
-            let mut i = rng.below(n as u32) as usize;
-            let mut j = rng.below(n as u32) as usize;
+        if rng.sample(Chance(p.crossover)) && n > 1 {
+            let mut i = rng.sample(Below(n as u32));
+            let mut j = rng.sample(Below(n as u32));
             if i > j {
                 std::mem::swap(&mut i, &mut j);
             }
             child[i..j].copy_from_slice(&mb[i..j]);
         }
         for g in child.iter_mut() {
-            if rng.chance(p.mutation) {
+            if rng.sample(Chance(p.mutation)) {
                 *g = !*g;
             }
         }
@@ -142,7 +143,7 @@ mod tests {
 
     #[test]
     fn fitness_on_a_hand_computed_example() {
-        let mut rng = Pcg32::new(1, 1);
+        let mut rng = crate::rng::Pcg32::new(1, 1);
         let mut net = QNet::new(3, 2, 2, 1.0, true, &mut rng);
         // Node 0 output weights (1, -1): variance 1; node 1 (0.5, 0.5): variance 0.
         net.w2 = vec![1.0, 0.5, 0.0, -1.0, 0.5, 0.0];
@@ -156,7 +157,7 @@ mod tests {
 
     #[test]
     fn generation_replaces_the_worst_tenth_and_keeps_invariants() {
-        let mut rng = Pcg32::new(7, 2);
+        let mut rng = crate::rng::Pcg32::new(7, 2);
         let mut net = QNet::new(16, 20, 5, 0.5, true, &mut rng);
         let mut ages = vec![10u32; 20];
         ages[3] = 0; // protected

@@ -11,7 +11,8 @@
 
 #![allow(clippy::needless_range_loop, reason = "index loops mirror the layer equations and their WGSL twin")]
 
-use crate::rng::Pcg32;
+use crate::rng::{Below, Chance, Span};
+use rand::Rng;
 
 /// Bipolar sigmoid, 2/(1 + e^−x) − 1 = tanh(x/2), in (−1, 1).
 #[inline]
@@ -54,7 +55,7 @@ pub struct Forward {
 impl QNet {
     /// A network with random connectivity (each input connected with probability `p_connect`;
     /// at least one per node) and small random weights.
-    pub fn new(inputs: usize, hidden: usize, outputs: usize, p_connect: f32, output_bias: bool, rng: &mut Pcg32) -> Self {
+    pub fn new(inputs: usize, hidden: usize, outputs: usize, p_connect: f32, output_bias: bool, rng: &mut (impl Rng + ?Sized)) -> Self {
         let n1 = inputs + 1;
         let mut net = QNet {
             inputs,
@@ -74,7 +75,7 @@ impl QNet {
         let a = 0.1;
         for k in 0..outputs {
             for j in 0..hidden {
-                net.w2[k * (hidden + 1) + j] = rng.range(-a, a);
+                net.w2[k * (hidden + 1) + j] = rng.sample(Span(-a, a));
             }
         }
         net
@@ -83,14 +84,14 @@ impl QNet {
     /// Gives hidden node `j` a new connectivity (`mask` over the state inputs; the −1 input
     /// is always connected) and fresh input weights; its output weights and momentum are
     /// zeroed, so a new node does not change Q until learning gives it weight.
-    pub fn set_node(&mut self, j: usize, mask: &[bool], rng: &mut Pcg32) {
+    pub fn set_node(&mut self, j: usize, mask: &[bool], rng: &mut (impl Rng + ?Sized)) {
         let n1 = self.inputs + 1;
         let fan_in = mask.iter().filter(|m| **m).count() + 1;
         let a = 1.0 / (fan_in as f32).sqrt();
         for i in 0..n1 {
             let on = if i < self.inputs { mask[i] } else { true };
             self.mask[j * n1 + i] = on;
-            self.w1[j * n1 + i] = if on { rng.range(-a, a) } else { 0.0 };
+            self.w1[j * n1 + i] = if on { rng.sample(Span(-a, a)) } else { 0.0 };
             self.v1[j * n1 + i] = 0.0;
         }
         for k in 0..self.outputs {
@@ -223,10 +224,10 @@ impl QNet {
 }
 
 /// A random connectivity over `n` inputs (probability `p` each, at least one).
-pub fn random_mask(n: usize, p: f32, rng: &mut Pcg32) -> Vec<bool> {
-    let mut m: Vec<bool> = (0..n).map(|_| rng.chance(p)).collect();
+pub fn random_mask(n: usize, p: f32, rng: &mut (impl Rng + ?Sized)) -> Vec<bool> {
+    let mut m: Vec<bool> = (0..n).map(|_| rng.sample(Chance(p))).collect();
     if !m.iter().any(|b| *b) {
-        m[rng.below(n as u32) as usize] = true;
+        m[rng.sample(Below(n as u32))] = true;
     }
     m
 }
@@ -236,10 +237,10 @@ mod tests {
     use super::*;
 
     fn net() -> QNet {
-        let mut rng = Pcg32::new(3, 0);
+        let mut rng = crate::rng::Pcg32::new(3, 0);
         let mut n = QNet::new(6, 5, 3, 0.6, true, &mut rng);
         for w in n.w2.iter_mut() {
-            *w = rng.range(-0.8, 0.8);
+            *w = rng.sample(Span(-0.8, 0.8));
         }
         n
     }

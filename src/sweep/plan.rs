@@ -6,8 +6,9 @@
 
 use crate::config::TrainConfig;
 use crate::error::Error;
-use crate::rng::Pcg32;
+use crate::rng::{Below, Pcg32};
 use crate::sweep::spec::{param_label, Domain, Method, Spec};
+use rand::{Rng, RngCore};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -119,13 +120,13 @@ fn round6(x: f64) -> f64 {
 }
 
 /// Uniform in [0, 1) with 32 random bits.
-fn unit(rng: &mut Pcg32) -> f64 {
+fn unit(rng: &mut impl RngCore) -> f64 {
     rng.next_u32() as f64 / 4_294_967_296.0
 }
 
-fn draw(domain: &Domain, rng: &mut Pcg32) -> toml::Value {
+fn draw(domain: &Domain, rng: &mut impl Rng) -> toml::Value {
     match domain {
-        Domain::Values(v) => v[rng.below(v.len() as u32) as usize].clone(),
+        Domain::Values(v) => v[rng.sample(Below(v.len() as u32))].clone(),
         Domain::Uniform { min, max, int: true } => {
             let span = (max - min) as u64 + 1;
             toml::Value::Integer(*min as i64 + ((rng.next_u32() as u64 * span) >> 32) as i64)

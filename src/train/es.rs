@@ -11,13 +11,14 @@ use crate::backend::cpu;
 use crate::backend::{Episode, Flights, Pilots, Rollout};
 use crate::config::{EsConfig, EsFitness, TrainConfig};
 use crate::error::Error;
-use crate::rng::Pcg32;
+use crate::rng::{Below, BoxMuller, Pcg32, Span};
 use crate::stats::median;
 use crate::task::World;
 use crate::train::agent::{pilots, Agent};
 use crate::train::metrics::TrialMetrics;
 use crate::train::returns::{flight_metrics, rewards, Scales};
 use crate::train::setup::{trimmed_state, world_of, Setup};
+use rand::Rng;
 use std::sync::Arc;
 
 /// Indices of the trainable weights: the connected input weights and all output weights.
@@ -36,12 +37,6 @@ fn set_params(net: &mut QNet, p: &[f32]) {
         }
     }
     net.w2.copy_from_slice(&p[k..]);
-}
-
-fn gaussian(rng: &mut Pcg32) -> f32 {
-    let u1 = rng.next_f32().max(1e-7);
-    let u2 = rng.next_f32();
-    (-2.0 * u1.ln()).sqrt() * (std::f32::consts::TAU * u2).cos()
 }
 
 /// A candidate's score on one flight (higher is better); see [`EsConfig::fitness`] and
@@ -196,8 +191,8 @@ pub fn train(
     // Perturbed training starts, trimmed once.
     let mut pool = vec![setup.world.starts[0].clone()];
     for _ in 0..8 {
-        let alt = t.start_altitude_ft + start_rng.range(-1.0, 1.0) as f64 * cfg.eval.spread_altitude_ft;
-        let mach = t.start_mach + start_rng.range(-1.0, 1.0) as f64 * cfg.eval.spread_mach;
+        let alt = t.start_altitude_ft + start_rng.sample(Span(-1.0, 1.0)) as f64 * cfg.eval.spread_altitude_ft;
+        let mach = t.start_mach + start_rng.sample(Span(-1.0, 1.0)) as f64 * cfg.eval.spread_mach;
         pool.push(trimmed_state(&setup.world.model, cfg, alt, mach, 0.0)?);
     }
     // The task with the training starts in place of the evaluation ones (same model).
@@ -232,14 +227,14 @@ pub fn train(
     let started = std::time::Instant::now();
     for gen in first..cfg.trials {
         // This generation's starts: the nominal one, then random ones from the pool.
-        let starts: Vec<usize> = (0..n_starts).map(|k| if k == 0 { 0 } else { 1 + start_rng.below(8) as usize }).collect();
+        let starts: Vec<usize> = (0..n_starts).map(|k| if k == 0 { 0 } else { 1 + start_rng.sample(Below(8)) }).collect();
         let mut noises: Vec<Vec<Vec<f32>>> = Vec::new();
         let mut cands: Vec<Agent> = Vec::with_capacity(cfg.agents * n_cand);
         for s in &mut searches {
             let n = s.theta.len();
             let mut eps = Vec::with_capacity(es.pairs);
             for _ in 0..es.pairs {
-                let e: Vec<f32> = (0..n).map(|_| gaussian(&mut s.state.rng)).collect();
+                let e: Vec<f32> = (0..n).map(|_| s.state.rng.sample(BoxMuller)).collect();
                 for sign in [1.0f32, -1.0] {
                     let p: Vec<f32> = s.theta.iter().zip(&e).map(|(t, e)| t + sign * es.sigma as f32 * e).collect();
                     let mut a = s.agent.clone();

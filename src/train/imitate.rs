@@ -9,10 +9,11 @@
 
 use crate::agent::network::{bipolar_slope, QNet};
 use crate::backend::Episode;
-use crate::rng::Pcg32;
+use crate::rng::Below;
 use crate::task::baselines::{self, PilotView};
 use crate::task::observation::N;
 use crate::train::setup::Setup;
+use rand::Rng;
 
 /// One labelled state: scaled observation and the controller's action.
 #[derive(Debug, Clone, Copy)]
@@ -64,7 +65,7 @@ pub struct Fit {
 
 /// Trains `net` by softmax cross-entropy on `data` with Adam (masked input weights stay
 /// zero). Returns the mean cross-entropy of the last epoch.
-pub fn fit(net: &mut QNet, data: &[Example], fit: &Fit, rng: &mut Pcg32) -> f64 {
+pub fn fit(net: &mut QNet, data: &[Example], fit: &Fit, rng: &mut (impl Rng + ?Sized)) -> f64 {
     let (n1, nh) = (net.inputs + 1, net.hidden + 1);
     let mut adam1 = Adam::new(net.w1.len());
     let mut adam2 = Adam::new(net.w2.len());
@@ -72,7 +73,7 @@ pub fn fit(net: &mut QNet, data: &[Example], fit: &Fit, rng: &mut Pcg32) -> f64 
     let mut last = f64::NAN;
     for _ in 0..fit.epochs {
         for i in (1..order.len()).rev() {
-            order.swap(i, rng.below(i as u32 + 1) as usize);
+            order.swap(i, rng.sample(Below(i as u32 + 1)));
         }
         let mut total = 0.0;
         for chunk in order.chunks(fit.minibatch.max(1)) {
@@ -154,12 +155,13 @@ mod tests {
     /// near-perfect agreement and lowers the cross-entropy.
     #[test]
     fn cloning_learns_a_representable_rule() {
-        let mut rng = Pcg32::new(3, 1);
+        use crate::rng::Span;
+        let mut rng = crate::rng::Pcg32::new(3, 1);
         let mut net = QNet::new(N, 8, 3, 0.5, true, &mut rng);
         let data: Vec<Example> = (0..600)
             .map(|_| {
                 let mut x = [0.0f32; N];
-                x.iter_mut().for_each(|v| *v = rng.range(-1.0, 1.0));
+                x.iter_mut().for_each(|v| *v = rng.sample(Span(-1.0, 1.0)));
                 let action = if x[7] > 0.3 {
                     0
                 } else if x[7] < -0.3 {

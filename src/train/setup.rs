@@ -11,9 +11,10 @@ use crate::fdm::ic::{InitialCondition, Speed};
 use crate::fdm::inputs::writable_slots;
 use crate::fdm::ir::Model;
 use crate::fdm::start::{start_state, Start};
-use crate::rng::Pcg32;
+use crate::rng::{Pcg32, Span};
 use crate::task::cost::Cost;
 use crate::task::World;
+use rand::Rng;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
@@ -80,9 +81,9 @@ impl Setup {
         for _ in 0..cfg.eval.perturbed {
             let e = &cfg.eval;
             start_conditions.push([
-                t.start_altitude_ft + rng.range(-1.0, 1.0) as f64 * e.spread_altitude_ft,
-                t.start_mach + rng.range(-1.0, 1.0) as f64 * e.spread_mach,
-                rng.range(-1.0, 1.0) as f64 * e.spread_heading_deg,
+                t.start_altitude_ft + rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_altitude_ft,
+                t.start_mach + rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_mach,
+                rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_heading_deg,
             ]);
         }
         let starts = start_conditions.iter().map(|c| trimmed_state(&model, &cfg, c[0], c[1], c[2])).collect::<Result<Vec<_>, _>>()?;
@@ -112,8 +113,8 @@ fn teacher_flights(setup: &Setup) -> Result<Vec<Episode>, Error> {
     let mut rng = Pcg32::new(cfg.seed, 0x7eac_4e75);
     let mut starts = Vec::new();
     for _ in 0..cfg.learning.teacher_flights {
-        let alt = t.start_altitude_ft + rng.range(-1.0, 1.0) as f64 * e.spread_altitude_ft;
-        let mach = t.start_mach + rng.range(-1.0, 1.0) as f64 * e.spread_mach;
+        let alt = t.start_altitude_ft + rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_altitude_ft;
+        let mach = t.start_mach + rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_mach;
         starts.push(trimmed_state(&setup.world.model, cfg, alt, mach, 0.0)?);
     }
     let n = starts.len();

@@ -12,7 +12,8 @@ use ftma::backend::gpu::GpuBatch;
 use ftma::cli::{AircraftIc, TrimChoice};
 use ftma::fdm::cpu::{Batch, Mode};
 use ftma::fdm::props::b;
-use ftma::rng::Pcg32;
+use ftma::rng::{Pcg32, Span};
+use rand::Rng;
 use std::sync::Arc;
 
 fn ic(aircraft: &str) -> AircraftIc {
@@ -48,15 +49,15 @@ fn perturbed(aircraft: &str, n: usize, seed: u64) -> Batch {
             continue;
         }
         for (s, k) in [(b::PI, 0.05), (b::QI, 0.05), (b::RI, 0.05), (b::ELEVATOR_CMD, 0.2), (b::AILERON_CMD, 0.2), (b::RUDDER_CMD, 0.2)] {
-            let v = batch.get(s, i) + rng.range(-k, k);
+            let v = batch.get(s, i) + rng.sample(Span(-k, k));
             batch.set(s, i, v);
         }
-        let f = 1.0 + rng.range(-0.05, 0.05);
+        let f = 1.0 + rng.sample(Span(-0.05, 0.05));
         for s in [b::VN, b::VE, b::VD] {
             let v = batch.get(s, i) * f;
             batch.set(s, i, v);
         }
-        let h = batch.get(b::H_SL_FT, i) + rng.range(-2000.0, 2000.0);
+        let h = batch.get(b::H_SL_FT, i) + rng.sample(Span(-2000.0, 2000.0));
         batch.set(b::H_SL_FT, i, h);
     }
     batch
