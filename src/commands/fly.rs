@@ -45,7 +45,7 @@ pub fn simulate(args: &FlyArgs, backend: &Backend) -> Result<Flight, Error> {
     if args.every == 0 {
         return Err(Error::Usage("--every must be at least 1".into()));
     }
-    let (batch, _) = super::setup::start(&args.ic, args.trim)?;
+    let (batch, _) = super::aircraft_start::start(&args.ic, args.trim)?;
     let model = batch.model.clone();
     let names: Vec<String> =
         if args.record.is_empty() { DEFAULT_RECORD.iter().map(|s| s.to_string()).collect() } else { args.record.clone() };

@@ -1,5 +1,7 @@
-//! Command implementations, as library calls the binary and the tests share.
+//! The binary's commands: each turns its clap flags (`cli`) into library calls and the
+//! results into text (JSON or tables); nothing below this layer reads a flag.
 
+pub mod aircraft_start;
 pub mod bench;
 pub mod bench_sweep;
 pub mod bench_train;
@@ -8,7 +10,6 @@ pub mod config;
 pub mod devices;
 pub mod fly;
 pub mod plot;
-pub mod setup;
 pub mod sweep;
 pub mod train;
 pub mod trim;

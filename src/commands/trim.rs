@@ -8,7 +8,7 @@ pub fn run(args: &TrimArgs) -> Result<String, Error> {
     if args.trim == TrimChoice::None {
         return Err(Error::Usage("ftma trim needs --trim full or --trim longitudinal".into()));
     }
-    let (_batch, result) = super::setup::start(&args.ic, args.trim)?;
+    let (_batch, result) = super::aircraft_start::start(&args.ic, args.trim)?;
     let r = result.expect("a trim was requested");
     if args.json {
         let mut v = serde_json::to_value(&r).map_err(|e| Error::Serialize { what: "the trim result".into(), message: e.to_string() })?;

@@ -39,7 +39,7 @@ fn rel(a: f32, b: f32, floor: f32) -> f32 {
 /// Trimmed aircraft in `n` lanes, lane i > 0 perturbed (seeded) in attitude rates, speed and
 /// controls so the fixed kernels see varied inputs.
 fn perturbed(aircraft: &str, n: usize, seed: u64) -> Batch {
-    let (one, _) = ftma::commands::setup::start(&ic(aircraft), TrimChoice::Full).unwrap_or_else(|e| panic!("{aircraft}: {e}"));
+    let (one, _) = ftma::commands::aircraft_start::start(&ic(aircraft), TrimChoice::Full).unwrap_or_else(|e| panic!("{aircraft}: {e}"));
     let state = one.lane_state(0);
     let mut batch = Batch::new(one.model.clone(), n);
     let mut rng = Pcg32::new(seed, 3);

@@ -145,7 +145,7 @@ fn one_frame(dir: &str, aircraft: &str, alt: f32, mach: f32, frames_json: &str) 
     assert_eq!(frames.len(), 4);
     // Start as the flight did (IC, run_ic, trim), so state JSBSim does not expose (PID
     // integrals) matches too, then copy every exposed property of the mid-flight frame.
-    let (mut batch, _) = ftma::commands::setup::start(&ic_at(aircraft, alt, mach), TrimChoice::Full).unwrap();
+    let (mut batch, _) = ftma::commands::aircraft_start::start(&ic_at(aircraft, alt, mach), TrimChoice::Full).unwrap();
     let model = batch.model.clone();
     state_copy::copy_state(&mut batch, 0, &frames[2].1, &frames[1].1, &frames[0].1).unwrap();
     // Controls in force for the next frame.
@@ -245,7 +245,7 @@ fn debug_one_frame_f16() {
             f["props"].as_object().unwrap().iter().filter_map(|(k, v)| v.as_f64().map(|x| (ftma::fdm::props::canonical(k), x))).collect()
         })
         .collect();
-    let (mut batch, _) = ftma::commands::setup::start(&ic(&ac), TrimChoice::Full).unwrap(); // 8,000 ft / M 0.6 cases
+    let (mut batch, _) = ftma::commands::aircraft_start::start(&ic(&ac), TrimChoice::Full).unwrap(); // 8,000 ft / M 0.6 cases
     let model = batch.model.clone();
     state_copy::copy_state(&mut batch, 0, &frames[2], &frames[1], &frames[0]).unwrap();
     let mut sched = ftma::fdm::inputs::Schedule::parse(&model, &golden(&ac, "controls.csv")).unwrap();
