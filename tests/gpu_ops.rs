@@ -10,7 +10,10 @@ use ftma::backend::gpu::codegen::TaskSpec;
 use ftma::backend::gpu::GpuBatch;
 use ftma::fdm::cpu::ops::{self, OpCtx};
 use ftma::fdm::cpu::Mode;
-use ftma::fdm::ir::{BinFn, IntegrationRule, Located, Model, Op, Quantize, SensorNoise, SlotInfo, Table, UnFn};
+use ftma::fdm::ir::{
+    Actuator, AeroScale, BinFn, Delay, IntegrationRule, Interpolate1d, Kinematic, Lag, LeadLag, Located, Model, Op, Pid, Quantize, Random,
+    SecondOrder, Sensor, SensorNoise, SlotInfo, Table, UnFn, Washout, Waypoint,
+};
 use ftma::fdm::props::b;
 use ftma::rng::Pcg32;
 use std::collections::BTreeMap;
@@ -139,10 +142,10 @@ fn op_model() -> Builder {
     let keys = vec![bl.konst(-1.0), bl.konst(0.5), bl.konst(2.0)];
     let values = vec![s(&mut bl), s(&mut bl), s(&mut bl)];
     let out = s(&mut bl);
-    bl.push("Interpolate1d", Op::Interpolate1d { out, x, keys, values });
+    bl.push("Interpolate1d", Op::Interpolate1d(Interpolate1d { out, x, keys, values }));
     for (gaussian, k) in [(true, 1u32), (false, 2)] {
         let out = s(&mut bl);
-        bl.push(&format!("Random gaussian={gaussian}"), Op::Random { out, gaussian, mean: 0.5, stddev: 2.0, stream: k });
+        bl.push(&format!("Random gaussian={gaussian}"), Op::Random(Random { out, gaussian, mean: 0.5, stddev: 2.0, stream: k }));
     }
     let (a, lo, hi, out) = (s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl));
     bl.push("Clip", Op::Clip { out, a, min: lo, max: hi });
@@ -152,7 +155,10 @@ fn op_model() -> Builder {
     bl.push("Saturated", Op::Saturated { out: out3, a, min: lo, max: hi });
     for zc in [true, false] {
         let (x, gain, out) = (s(&mut bl), s(&mut bl), s(&mut bl));
-        bl.push(&format!("AeroScale zc={zc}"), Op::AeroScale { out, x, domain: [-1.5, 2.0], range: [-0.3, 0.4], zero_centered: zc, gain });
+        bl.push(
+            &format!("AeroScale zc={zc}"),
+            Op::AeroScale(AeroScale { out, x, domain: [-1.5, 2.0], range: [-0.3, 0.4], zero_centered: zc, gain }),
+        );
     }
     let (x, width, out) = (s(&mut bl), s(&mut bl), s(&mut bl));
     bl.push("Deadband", Op::Deadband { out, x, width, gain: 1.5 });
@@ -168,26 +174,26 @@ fn op_model() -> Builder {
         let (out, integral, x1, x2) = (s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl));
         bl.push(
             &format!("Pid {rule:?}"),
-            Op::Pid { out, x, kp, ki, kd, trigger, pvdot, rule, standard: trig, integral, x1, x2, dt_mult: 2.0 },
+            Op::Pid(Pid { out, x, kp, ki, kd, trigger, pvdot, rule, standard: trig, integral, x1, x2, dt_mult: 2.0 }),
         );
     }
     let (x, c1, x1, y1, st, out) = (s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl));
-    bl.push("Lag", Op::Lag { out, x, c1, x1, y1, started: st, dt_mult: 1.0 });
+    bl.push("Lag", Op::Lag(Lag { out, x, c1, x1, y1, started: st, dt_mult: 1.0 }));
     let c = [s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl)];
     let (x, x1, y1, st, out) = (s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl));
-    bl.push("LeadLag", Op::LeadLag { out, x, c, x1, y1, started: st, dt_mult: 1.0 });
+    bl.push("LeadLag", Op::LeadLag(LeadLag { out, x, c, x1, y1, started: st, dt_mult: 1.0 }));
     let (x, c1, x1, y1, st, out) = (s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl));
-    bl.push("Washout", Op::Washout { out, x, c1, x1, y1, started: st, dt_mult: 1.0 });
+    bl.push("Washout", Op::Washout(Washout { out, x, c1, x1, y1, started: st, dt_mult: 1.0 }));
     let c = [s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl)];
     let (x, x1, x2, y1, y2, st, out) = (s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl));
-    bl.push("SecondOrder", Op::SecondOrder { out, x, c, x1, x2, y1, y2, started: st, dt_mult: 1.0 });
+    bl.push("SecondOrder", Op::SecondOrder(SecondOrder { out, x, c, x1, x2, y1, y2, started: st, dt_mult: 1.0 }));
     let x = s(&mut bl);
     let (lag, ri, rd, bias) = (s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl));
     let (hmin, hmax, fz, fh, fs) = (bl.konst(-1.0), bl.konst(1.0), bl.konst(0.0), bl.konst(0.0), bl.konst(0.0));
     let (lx1, ly1, last, hyst, st, out) = (s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl));
     bl.push(
         "Actuator",
-        Op::Actuator {
+        Op::Actuator(Actuator {
             out,
             x,
             lag: Some(lag),
@@ -207,19 +213,19 @@ fn op_model() -> Builder {
             hyst,
             started: st,
             dt_mult: 1.0,
-        },
+        }),
     );
     let (x, out) = (s(&mut bl), s(&mut bl));
     bl.push(
         "Kinematic",
-        Op::Kinematic { out, x, positions: vec![0.0, 1.0, 3.0], times: vec![0.0, 0.02, 0.01], noscale: false, dt_mult: 1.0 },
+        Op::Kinematic(Kinematic { out, x, positions: vec![0.0, 1.0, 3.0], times: vec![0.0, 0.02, 0.01], noscale: false, dt_mult: 1.0 }),
     );
     let (a, out) = (s(&mut bl), s(&mut bl));
     bl.push("Quantize", Op::Quantize { out, a, q: Quantize { bits: 6, min: -2.0, max: 2.0 } });
     let (x, lx1, ly1, drift, st, out) = (s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl));
     bl.push(
         "Sensor",
-        Op::Sensor {
+        Op::Sensor(Sensor {
             out,
             x,
             lag: Some(20.0),
@@ -233,7 +239,7 @@ fn op_model() -> Builder {
             started: st,
             stream: 9,
             dt_mult: 1.0,
-        },
+        }),
     );
     let a = s(&mut bl);
     let buffer = s(&mut bl);
@@ -241,11 +247,11 @@ fn op_model() -> Builder {
         s(&mut bl);
     }
     let (cursor, out) = (bl.slot(0.0), s(&mut bl));
-    bl.push("Delay", Op::Delay { out, a, buffer, len: 4, cursor });
+    bl.push("Delay", Op::Delay(Delay { out, a, buffer, len: 4, cursor }));
     let (lat1, lon1, lat2, lon2) = (s(&mut bl), s(&mut bl), s(&mut bl), s(&mut bl));
     let (o1, o2) = (s(&mut bl), s(&mut bl));
-    bl.push("WaypointHeading", Op::WaypointHeading { out: o1, lat1, lon1, lat2, lon2, scale: 57.29578 });
-    bl.push("WaypointDistance", Op::WaypointDistance { out: o2, lat1, lon1, lat2, lon2, scale: 1.0 });
+    bl.push("WaypointHeading", Op::WaypointHeading(Waypoint { out: o1, lat1, lon1, lat2, lon2, scale: 57.29578 }));
+    bl.push("WaypointDistance", Op::WaypointDistance(Waypoint { out: o2, lat1, lon1, lat2, lon2, scale: 1.0 }));
     let (src, tgt, out) = (s(&mut bl), s(&mut bl), s(&mut bl));
     bl.push("AngleBetween", Op::AngleBetween { out, source: src, target: tgt, scale: 1.0 });
     let (rad, deg, mag) = (s(&mut bl), s(&mut bl), s(&mut bl));

@@ -10,7 +10,7 @@
 
 use crate::fdm::cpu::Batch;
 use crate::fdm::eom::{cross, dcm_n2b, mul, mul_t, quat_from_euler};
-use crate::fdm::ir::Op;
+use crate::fdm::ir::{Lag, LeadLag, Op, Washout};
 use crate::fdm::props::b;
 use crate::fdm::{earth, eom};
 use std::collections::HashMap;
@@ -104,28 +104,28 @@ pub fn copy_state(batch: &mut Batch, inst: usize, now: &Frame, prev: &Frame, pre
     for op in model.all_ops() {
         let g = |batch: &Batch, s| batch.get(s, inst);
         match op {
-            Op::Pid { x, x1, x2, .. } => {
-                let v = g(batch, *x);
-                batch.set(*x1, inst, v);
-                batch.set(*x2, inst, v);
+            Op::Pid(p) => {
+                let v = g(batch, p.x);
+                batch.set(p.x1, inst, v);
+                batch.set(p.x2, inst, v);
             }
-            Op::Lag { out, x, x1, y1, started, .. }
-            | Op::LeadLag { out, x, x1, y1, started, .. }
-            | Op::Washout { out, x, x1, y1, started, .. } => {
+            Op::Lag(Lag { out, x, x1, y1, started, .. })
+            | Op::LeadLag(LeadLag { out, x, x1, y1, started, .. })
+            | Op::Washout(Washout { out, x, x1, y1, started, .. }) => {
                 let (xv, yv) = (g(batch, *x), g(batch, *out));
                 batch.set(*x1, inst, xv);
                 batch.set(*y1, inst, yv);
                 batch.set(*started, inst, 1.0);
             }
-            Op::SecondOrder { out, x, x1, x2, y1, y2, started, .. } => {
-                let (xv, yv) = (g(batch, *x), g(batch, *out));
-                for (s, v) in [(*x1, xv), (*x2, xv), (*y1, yv), (*y2, yv), (*started, 1.0)] {
+            Op::SecondOrder(p) => {
+                let (xv, yv) = (g(batch, p.x), g(batch, p.out));
+                for (s, v) in [(p.x1, xv), (p.x2, xv), (p.y1, yv), (p.y2, yv), (p.started, 1.0)] {
                     batch.set(s, inst, v);
                 }
             }
-            Op::Actuator { out, x, lag_x1, lag_y1, last, hyst, started, .. } => {
-                let (xv, yv) = (g(batch, *x), g(batch, *out));
-                for (s, v) in [(*lag_x1, xv), (*lag_y1, yv), (*last, yv), (*hyst, yv), (*started, 1.0)] {
+            Op::Actuator(p) => {
+                let (xv, yv) = (g(batch, p.x), g(batch, p.out));
+                for (s, v) in [(p.lag_x1, xv), (p.lag_y1, yv), (p.last, yv), (p.hyst, yv), (p.started, 1.0)] {
                     batch.set(s, inst, v);
                 }
             }

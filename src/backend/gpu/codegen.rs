@@ -347,7 +347,9 @@ impl Gen<'_> {
                 };
                 format!("put({out}u, {e});")
             }
-            Op::Select { out, cond, a, b: bb } => format!("put({out}u, select({}, {}, truth({})));", self.rd(*bb), self.rd(*a), self.rd(*cond)),
+            Op::Select { out, cond, a, b: bb } => {
+                format!("put({out}u, select({}, {}, truth({})));", self.rd(*bb), self.rd(*a), self.rd(*cond))
+            }
             Op::Switch { out, index, args } => {
                 let mut s = format!("switch op_switch_pick({out}u, {index}u, {}u) {{ ", args.len());
                 for (k, a) in args.iter().enumerate() {
@@ -368,7 +370,8 @@ impl Gen<'_> {
                         if exprs.len() < 2 {
                             format!("put({out}u, {});", exprs.first().cloned().unwrap_or_else(|| "0.0".into()))
                         } else {
-                            let mut s = format!("{{ let fp = g({}u); var lo = 0.0; var hi = 0.0; switch gi({}u) {{ ", page.frac, page.index);
+                            let mut s =
+                                format!("{{ let fp = g({}u); var lo = 0.0; var hi = 0.0; switch gi({}u) {{ ", page.frac, page.index);
                             for k in 0..exprs.len() - 1 {
                                 let _ = write!(s, "case {k}u: {{ lo = {}; hi = {}; }} ", exprs[k], exprs[k + 1]);
                             }
@@ -382,11 +385,19 @@ impl Gen<'_> {
                     }
                 }
             }
-            Op::Interpolate1d { out, x, keys, values } => {
-                let n = keys.len();
-                let k = |g: &Self, j: usize| g.rd(keys[j]);
-                let v = |g: &Self, j: usize| g.rd(values[j]);
-                let mut s = format!("{{ let v = {}; var y: f32; if v <= {} {{ y = {}; }} else if v >= {} {{ y = {}; }}", self.rd(*x), k(self, 0), v(self, 0), k(self, n - 1), v(self, n - 1));
+            Op::Interpolate1d(p) => {
+                let out = p.out;
+                let n = p.keys.len();
+                let k = |g: &Self, j: usize| g.rd(p.keys[j]);
+                let v = |g: &Self, j: usize| g.rd(p.values[j]);
+                let mut s = format!(
+                    "{{ let v = {}; var y: f32; if v <= {} {{ y = {}; }} else if v >= {} {{ y = {}; }}",
+                    self.rd(p.x),
+                    k(self, 0),
+                    v(self, 0),
+                    k(self, n - 1),
+                    v(self, n - 1)
+                );
                 for j in 0..n.saturating_sub(1) {
                     let (kj, kj1, vj, vj1) = (k(self, j), k(self, j + 1), v(self, j), v(self, j + 1));
                     let _ = write!(s, " else if v < {kj1} {{ y = {vj} + (v - {kj}) / ({kj1} - {kj}) * ({vj1} - {vj}); }}");
@@ -394,131 +405,152 @@ impl Gen<'_> {
                 let _ = write!(s, " put({out}u, y); }}");
                 s
             }
-            Op::Random { out, gaussian, mean, stddev, stream } => {
-                format!("op_random({out}u, {}, {}, {}, {stream}u);", b(*gaussian), lit(*mean), lit(*stddev))
-            }
+            Op::Random(p) => format!("op_random({}u, {}, {}, {}, {}u);", p.out, b(p.gaussian), lit(p.mean), lit(p.stddev), p.stream),
             Op::Clip { out, a, min, max } => format!("op_clip({out}u, {a}u, {min}u, {max}u);"),
             Op::ClipCyclic { out, a, min, max } => format!("op_clip_cyclic({out}u, {a}u, {min}u, {max}u);"),
-            Op::AeroScale { out, x, domain, range, zero_centered, gain } => format!(
-                "op_aero_scale({out}u, {x}u, {}, {}, {}, {}, {}, {gain}u);",
-                lit(domain[0]),
-                lit(domain[1]),
-                lit(range[0]),
-                lit(range[1]),
-                b(*zero_centered)
+            Op::AeroScale(p) => format!(
+                "op_aero_scale({}u, {}u, {}, {}, {}, {}, {}, {}u);",
+                p.out,
+                p.x,
+                lit(p.domain[0]),
+                lit(p.domain[1]),
+                lit(p.range[0]),
+                lit(p.range[1]),
+                b(p.zero_centered),
+                p.gain
             ),
             Op::Deadband { out, x, width, gain } => format!("op_deadband({out}u, {x}u, {width}u, {});", lit(*gain)),
-            Op::Pid { out, x, kp, ki, kd, trigger, pvdot, rule, standard, integral, x1, x2, dt_mult } => {
-                let r = match rule {
+            Op::Pid(p) => {
+                let r = match p.rule {
                     IntegrationRule::Rect => 0,
                     IntegrationRule::Trapezoidal => 1,
                     IntegrationRule::AdamsBashforth2 => 2,
                     IntegrationRule::AdamsBashforth3 => 3,
                 };
                 format!(
-                    "op_pid({out}u, {x}u, {kp}u, {ki}u, {kd}u, {}, {}, {r}u, {}, {integral}u, {x1}u, {x2}u, {});",
-                    opt(*trigger),
-                    opt(*pvdot),
-                    b(*standard),
-                    lit(*dt_mult)
+                    "op_pid({}u, {}u, {}u, {}u, {}u, {}, {}, {r}u, {}, {}u, {}u, {}u, {});",
+                    p.out,
+                    p.x,
+                    p.kp,
+                    p.ki,
+                    p.kd,
+                    opt(p.trigger),
+                    opt(p.pvdot),
+                    b(p.standard),
+                    p.integral,
+                    p.x1,
+                    p.x2,
+                    lit(p.dt_mult)
                 )
             }
-            Op::Lag { out, x, c1, x1, y1, started, dt_mult } => {
-                format!("op_lag({out}u, {x}u, {c1}u, {x1}u, {y1}u, {started}u, {});", lit(*dt_mult))
-            }
-            Op::LeadLag { out, x, c, x1, y1, started, dt_mult } => format!(
-                "op_lead_lag({out}u, {x}u, {}u, {}u, {}u, {}u, {x1}u, {y1}u, {started}u, {});",
-                c[0],
-                c[1],
-                c[2],
-                c[3],
-                lit(*dt_mult)
+            Op::Lag(p) => format!("op_lag({}u, {}u, {}u, {}u, {}u, {}u, {});", p.out, p.x, p.c1, p.x1, p.y1, p.started, lit(p.dt_mult)),
+            Op::LeadLag(p) => format!(
+                "op_lead_lag({}u, {}u, {}u, {}u, {}u, {}u, {}u, {}u, {}u, {});",
+                p.out,
+                p.x,
+                p.c[0],
+                p.c[1],
+                p.c[2],
+                p.c[3],
+                p.x1,
+                p.y1,
+                p.started,
+                lit(p.dt_mult)
             ),
-            Op::Washout { out, x, c1, x1, y1, started, dt_mult } => {
-                format!("op_washout({out}u, {x}u, {c1}u, {x1}u, {y1}u, {started}u, {});", lit(*dt_mult))
+            Op::Washout(p) => {
+                format!("op_washout({}u, {}u, {}u, {}u, {}u, {}u, {});", p.out, p.x, p.c1, p.x1, p.y1, p.started, lit(p.dt_mult))
             }
-            Op::SecondOrder { out, x, c, x1, x2, y1, y2, started, dt_mult } => format!(
-                "op_second_order({out}u, {x}u, {}u, {}u, {}u, {}u, {}u, {}u, {x1}u, {x2}u, {y1}u, {y2}u, {started}u, {});",
-                c[0],
-                c[1],
-                c[2],
-                c[3],
-                c[4],
-                c[5],
-                lit(*dt_mult)
+            Op::SecondOrder(p) => format!(
+                "op_second_order({}u, {}u, {}u, {}u, {}u, {}u, {}u, {}u, {}u, {}u, {}u, {}u, {}u, {});",
+                p.out,
+                p.x,
+                p.c[0],
+                p.c[1],
+                p.c[2],
+                p.c[3],
+                p.c[4],
+                p.c[5],
+                p.x1,
+                p.x2,
+                p.y1,
+                p.y2,
+                p.started,
+                lit(p.dt_mult)
             ),
-            Op::Actuator {
-                out,
-                x,
-                lag,
-                rate_incr,
-                rate_decr,
-                deadband,
-                hysteresis,
-                bias,
-                hard_min,
-                hard_max,
-                fail_zero,
-                fail_hardover,
-                fail_stuck,
-                lag_x1,
-                lag_y1,
-                last,
-                hyst,
-                started,
-                dt_mult,
-            } => format!(
-                "op_actuator({out}u, {x}u, {}, {}, {}, {}, {}, {bias}u, {hard_min}u, {hard_max}u, {fail_zero}u, {fail_hardover}u, {fail_stuck}u, {lag_x1}u, {lag_y1}u, {last}u, {hyst}u, {started}u, {});",
-                opt(*lag),
-                opt(*rate_incr),
-                opt(*rate_decr),
-                lit(*deadband),
-                lit(*hysteresis),
-                lit(*dt_mult)
+            Op::Actuator(p) => format!(
+                "op_actuator({}u, {}u, {}, {}, {}, {}, {}, {}u, {}u, {}u, {}u, {}u, {}u, {}u, {}u, {}u, {}u, {}u, {});",
+                p.out,
+                p.x,
+                opt(p.lag),
+                opt(p.rate_incr),
+                opt(p.rate_decr),
+                lit(p.deadband),
+                lit(p.hysteresis),
+                p.bias,
+                p.hard_min,
+                p.hard_max,
+                p.fail_zero,
+                p.fail_hardover,
+                p.fail_stuck,
+                p.lag_x1,
+                p.lag_y1,
+                p.last,
+                p.hyst,
+                p.started,
+                lit(p.dt_mult)
             ),
             Op::Saturated { out, a, min, max } => format!("op_saturated({out}u, {a}u, {min}u, {max}u);"),
-            Op::Kinematic { out, x, positions, times, noscale, dt_mult } => {
-                let op_ = self.push_data(positions);
-                let ot = self.push_data(times);
-                format!("op_kinematic({out}u, {x}u, {op_}u, {ot}u, {}u, {}, {});", positions.len(), b(*noscale), lit(*dt_mult))
+            Op::Kinematic(p) => {
+                let op_ = self.push_data(&p.positions);
+                let ot = self.push_data(&p.times);
+                format!("op_kinematic({}u, {}u, {op_}u, {ot}u, {}u, {}, {});", p.out, p.x, p.positions.len(), b(p.noscale), lit(p.dt_mult))
             }
             Op::Quantize { out, a, q } => {
                 let divisions = (1u64 << q.bits.min(31)) as f32;
                 let gran = (q.max - q.min) / divisions;
                 format!("op_quantize({out}u, {a}u, {}, {}, {});", lit(q.min), lit(q.max), lit(gran))
             }
-            Op::Sensor { out, x, lag, noise, drift_rate, bias, gain, lag_x1, lag_y1, drift, started, stream, dt_mult } => {
-                let nz = noise.unwrap_or(crate::fdm::ir::SensorNoise { variation: 0.0, percent: false, gaussian: false });
+            Op::Sensor(p) => {
+                let nz = p.noise.unwrap_or(crate::fdm::ir::SensorNoise { variation: 0.0, percent: false, gaussian: false });
                 format!(
-                    "op_sensor({out}u, {x}u, {}, {}, {}, {}, {}, {}, {}, {}, {}, {lag_x1}u, {lag_y1}u, {drift}u, {started}u, {stream}u, {});",
-                    b(lag.is_some()),
-                    lit(lag.unwrap_or(0.0)),
-                    b(noise.is_some()),
+                    "op_sensor({}u, {}u, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}u, {}u, {}u, {}u, {}u, {});",
+                    p.out,
+                    p.x,
+                    b(p.lag.is_some()),
+                    lit(p.lag.unwrap_or(0.0)),
+                    b(p.noise.is_some()),
                     lit(nz.variation),
                     b(nz.percent),
                     b(nz.gaussian),
-                    lit(*drift_rate),
-                    lit(*bias),
-                    lit(*gain),
-                    lit(*dt_mult)
+                    lit(p.drift_rate),
+                    lit(p.bias),
+                    lit(p.gain),
+                    p.lag_x1,
+                    p.lag_y1,
+                    p.drift,
+                    p.started,
+                    p.stream,
+                    lit(p.dt_mult)
                 )
             }
-            Op::Delay { out, a, buffer, len, cursor } => format!("op_delay({out}u, {a}u, {buffer}u, {len}u, {cursor}u);"),
-            Op::WaypointHeading { out, lat1, lon1, lat2, lon2, scale } => format!(
-                "put({out}u, bearing({}, {}, {}, {}) * {});",
-                self.rd(*lat1),
-                self.rd(*lon1),
-                self.rd(*lat2),
-                self.rd(*lon2),
-                lit(*scale)
+            Op::Delay(p) => format!("op_delay({}u, {}u, {}u, {}u, {}u);", p.out, p.a, p.buffer, p.len, p.cursor),
+            Op::WaypointHeading(p) => format!(
+                "put({}u, bearing({}, {}, {}, {}) * {});",
+                p.out,
+                self.rd(p.lat1),
+                self.rd(p.lon1),
+                self.rd(p.lat2),
+                self.rd(p.lon2),
+                lit(p.scale)
             ),
-            Op::WaypointDistance { out, lat1, lon1, lat2, lon2, scale } => format!(
-                "put({out}u, great_circle_distance({}, {}, {}, {}) * {});",
-                self.rd(*lat1),
-                self.rd(*lon1),
-                self.rd(*lat2),
-                self.rd(*lon2),
-                lit(*scale)
+            Op::WaypointDistance(p) => format!(
+                "put({}u, great_circle_distance({}, {}, {}, {}) * {});",
+                p.out,
+                self.rd(p.lat1),
+                self.rd(p.lon1),
+                self.rd(p.lat2),
+                self.rd(p.lon2),
+                lit(p.scale)
             ),
             Op::AngleBetween { out, source, target, scale } => {
                 format!("put({out}u, included_angle({}, {}) * {});", self.rd(*source), self.rd(*target), lit(*scale))
@@ -530,7 +562,9 @@ impl Gen<'_> {
                 }
                 s
             }
-            Op::GateSave { slots, shadow } => slots.iter().zip(shadow).map(|(s, sh)| format!("put({sh}u, g({s}u));")).collect::<Vec<_>>().join(" "),
+            Op::GateSave { slots, shadow } => {
+                slots.iter().zip(shadow).map(|(s, sh)| format!("put({sh}u, g({s}u));")).collect::<Vec<_>>().join(" ")
+            }
             Op::GateRestore { gate, slots, shadow } => slots
                 .iter()
                 .zip(shadow)

@@ -5,8 +5,8 @@ pub mod ops;
 
 use crate::fdm::atmosphere;
 use crate::fdm::ir::Model;
-use crate::fdm::props::b;
 use crate::fdm::lane::for_lanes;
+use crate::fdm::props::b;
 use rayon::prelude::*;
 use std::sync::Arc;
 

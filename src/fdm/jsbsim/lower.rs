@@ -268,7 +268,7 @@ impl Builder {
                 let out = self.temp();
                 let stream = self.random_streams;
                 self.random_streams += 1;
-                self.ops.push(Op::Random { out, gaussian: *gaussian, mean: *mean as f32, stddev: *stddev as f32, stream });
+                self.ops.push(Op::Random(Random { out, gaussian: *gaussian, mean: *mean as f32, stddev: *stddev as f32, stream }));
                 Val::S(out)
             }
             Expr::Op { op, args, loc } => self.fn_op(*op, args, loc, phase),
@@ -373,7 +373,7 @@ impl Builder {
                     values.push(self.slot_of(v));
                 }
                 let out = self.temp();
-                self.ops.push(Op::Interpolate1d { out, x, keys, values });
+                self.ops.push(Op::Interpolate1d(crate::fdm::ir::Interpolate1d { out, x, keys, values }));
                 Val::S(out)
             }
         }
@@ -508,7 +508,7 @@ impl Builder {
             self.internal("delay", 0.0);
         }
         let cursor = self.internal("delay-cursor", 0.0);
-        self.ops.push(Op::Delay { out, a: out, buffer, len, cursor });
+        self.ops.push(Op::Delay(Delay { out, a: out, buffer, len, cursor }));
     }
 
     /// Emits a component's ops. `dt_mult` is its channel's rate.
@@ -543,7 +543,14 @@ impl Builder {
                 let x = self.param_slot(input, ph);
                 let gain = self.param_slot(gain, ph);
                 let f = |a: [f64; 2]| [a[0] as f32, a[1] as f32];
-                self.ops.push(Op::AeroScale { out, x, domain: f(*domain), range: f(*range), zero_centered: *zero_centered, gain });
+                self.ops.push(Op::AeroScale(AeroScale {
+                    out,
+                    x,
+                    domain: f(*domain),
+                    range: f(*range),
+                    zero_centered: *zero_centered,
+                    gain,
+                }));
             }
             Kind::Switch { default, tests } => {
                 let mut y = match default {
@@ -577,14 +584,14 @@ impl Builder {
                 if from != out {
                     self.ops.push(Op::Copy { out, a: from });
                 }
-                self.ops.push(Op::Kinematic {
+                self.ops.push(Op::Kinematic(Kinematic {
                     out,
                     x,
                     positions: positions.iter().map(|v| *v as f32).collect(),
                     times: times.iter().map(|v| *v as f32).collect(),
                     noscale: *noscale,
                     dt_mult,
-                });
+                }));
             }
             Kind::Pid { input, kp, ki, kd, trigger, pvdot, rule, standard } => {
                 let x = self.param_slot(input, ph);
@@ -596,32 +603,46 @@ impl Builder {
                 let integral = self.define(&format!("{}/initial-integrator-value", comp.name), 0.0);
                 let x1 = self.internal("pid-x1", 0.0);
                 let x2 = self.internal("pid-x2", 0.0);
-                self.ops.push(Op::Pid { out, x, kp, ki, kd, trigger, pvdot, rule: *rule, standard: *standard, integral, x1, x2, dt_mult });
+                self.ops.push(Op::Pid(Pid {
+                    out,
+                    x,
+                    kp,
+                    ki,
+                    kd,
+                    trigger,
+                    pvdot,
+                    rule: *rule,
+                    standard: *standard,
+                    integral,
+                    x1,
+                    x2,
+                    dt_mult,
+                }));
             }
             Kind::Lag { input, c1 } => {
                 let x = self.param_slot(input, ph);
                 let c1 = self.param_slot(c1, ph);
                 let (x1, y1, started) = (self.internal("x1", 0.0), self.internal("y1", 0.0), self.internal("started", 0.0));
-                self.ops.push(Op::Lag { out, x, c1, x1, y1, started, dt_mult });
+                self.ops.push(Op::Lag(Lag { out, x, c1, x1, y1, started, dt_mult }));
             }
             Kind::LeadLag { input, c } => {
                 let x = self.param_slot(input, ph);
                 let c = [0, 1, 2, 3].map(|i| self.param_slot(&c[i], ph));
                 let (x1, y1, started) = (self.internal("x1", 0.0), self.internal("y1", 0.0), self.internal("started", 0.0));
-                self.ops.push(Op::LeadLag { out, x, c, x1, y1, started, dt_mult });
+                self.ops.push(Op::LeadLag(LeadLag { out, x, c, x1, y1, started, dt_mult }));
             }
             Kind::Washout { input, c1 } => {
                 let x = self.param_slot(input, ph);
                 let c1 = self.param_slot(c1, ph);
                 let (x1, y1, started) = (self.internal("x1", 0.0), self.internal("y1", 0.0), self.internal("started", 0.0));
-                self.ops.push(Op::Washout { out, x, c1, x1, y1, started, dt_mult });
+                self.ops.push(Op::Washout(Washout { out, x, c1, x1, y1, started, dt_mult }));
             }
             Kind::SecondOrder { input, c } => {
                 let x = self.param_slot(input, ph);
                 let c = [0, 1, 2, 3, 4, 5].map(|i| self.param_slot(&c[i], ph));
                 let (x1, x2) = (self.internal("x1", 0.0), self.internal("x2", 0.0));
                 let (y1, y2, started) = (self.internal("y1", 0.0), self.internal("y2", 0.0), self.internal("started", 0.0));
-                self.ops.push(Op::SecondOrder { out, x, c, x1, x2, y1, y2, started, dt_mult });
+                self.ops.push(Op::SecondOrder(SecondOrder { out, x, c, x1, x2, y1, y2, started, dt_mult }));
             }
             Kind::Actuator { input, lag, rate_incr, rate_decr, deadband, hysteresis, bias } => {
                 let x = self.param_slot(input, ph);
@@ -640,7 +661,7 @@ impl Builder {
                     Some(c) => (self.param_slot(&c.min, ph), self.param_slot(&c.max, ph)),
                     None => (self.konst(-1.0), self.konst(1.0)),
                 };
-                self.ops.push(Op::Actuator {
+                self.ops.push(Op::Actuator(Actuator {
                     out,
                     x,
                     lag,
@@ -660,7 +681,7 @@ impl Builder {
                     hyst,
                     started,
                     dt_mult,
-                });
+                }));
                 self.delay(out, &comp.delay, dt_mult);
                 self.clip(out, &comp.clip);
                 if comp.clip.is_some() {
@@ -696,9 +717,9 @@ impl Builder {
                 let lon1 = rad(self, &source[1], input_scale[3]);
                 let scale = *scale as f32;
                 self.ops.push(if *heading {
-                    Op::WaypointHeading { out, lat1, lon1, lat2, lon2, scale }
+                    Op::WaypointHeading(Waypoint { out, lat1, lon1, lat2, lon2, scale })
                 } else {
-                    Op::WaypointDistance { out, lat1, lon1, lat2, lon2, scale }
+                    Op::WaypointDistance(Waypoint { out, lat1, lon1, lat2, lon2, scale })
                 });
             }
             Kind::Angle { source, target, input_scale, scale } => {
@@ -715,7 +736,7 @@ impl Builder {
                 let (drift, started) = (self.internal("drift", 0.0), self.internal("started", 0.0));
                 let stream = self.random_streams;
                 self.random_streams += 1;
-                self.ops.push(Op::Sensor {
+                self.ops.push(Op::Sensor(Sensor {
                     out,
                     x,
                     lag: lag.map(|v| v as f32),
@@ -729,7 +750,7 @@ impl Builder {
                     started,
                     stream,
                     dt_mult,
-                });
+                }));
                 self.delay(out, &comp.delay, dt_mult);
                 if let Some((bits, min, max)) = quantize {
                     self.ops.push(Op::Quantize { out, a: out, q: Quantize { bits: *bits, min: *min as f32, max: *max as f32 } });
@@ -778,8 +799,8 @@ fn single_out(op: &mut Op) -> Option<&mut Slot> {
         | Op::Bin { out, .. }
         | Op::Select { out, .. }
         | Op::Switch { out, .. }
-        | Op::Table { out, .. }
-        | Op::Interpolate1d { out, .. } => Some(out),
+        | Op::Table { out, .. } => Some(out),
+        Op::Interpolate1d(p) => Some(&mut p.out),
         _ => None,
     }
 }
