@@ -1,6 +1,7 @@
-// tables.wgsl: breakpoint search and table look-ups, twin of `locate`, `run_table` and
-// `table_value` in src/fdm/cpu/ops.rs. Axes and table values live in the model buffer M at
-// offsets the generated code inlines.
+// tables.wgsl: breakpoint search and table look-ups, twin of src/fdm/cpu/ops/tables.rs
+// (`locate` and `op_locate` of the same names; `table1`/`table2` are `run_table` and
+// `table_value`). Axes and table values live in the model buffer M at offsets the generated
+// code inlines.
 
 // Locates v on the ascending axis M[off .. off + n]: (interval index, fraction).
 fn locate(off: u32, n: u32, v: f32) -> vec2<f32> {
