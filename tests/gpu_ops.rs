@@ -1,5 +1,5 @@
-//! Every IR op on seeded random inputs: the CPU interpreter (src/fdm/cpu/ops.rs) against
-//! its WGSL emission (src/backend/gpu/codegen.rs + shaders/ops.wgsl, tables.wgsl, rng.wgsl),
+//! Every IR op on seeded random inputs: the CPU interpreter (src/fdm/cpu/ops/) against
+//! its WGSL emission (src/backend/gpu/codegen/ + shaders/ops*.wgsl, tables.wgsl, rng.wgsl),
 //! 64 lanes, three executions (state carried), in normal and trim mode.
 
 #![cfg(feature = "gpu")]

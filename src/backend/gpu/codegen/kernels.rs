@@ -1,0 +1,221 @@
+//! The per-aircraft loops of the fixed physics, generated with the model's numbers and
+//! slots inlined: mass balance (tanks and point masses), the engines (`TurbineP` constants,
+//! throttle copy, fuel drawn from the feed tanks, propulsion forces and moments) and the
+//! external forces. Twins of src/fdm/mass.rs, propulsion.rs and forces.rs.
+
+use super::literals::{frame_code, lit, opt, u};
+use super::Gen;
+use crate::fdm::ir::Frame;
+use std::fmt::Write;
+
+impl Gen<'_> {
+    fn v3(v: [f64; 3]) -> String {
+        format!("vec3<f32>({}, {}, {})", lit(v[0] as f32), lit(v[1] as f32), lit(v[2] as f32))
+    }
+
+    pub(super) fn mass_balance(&mut self) {
+        let m = self.m;
+        let mut s = String::from("fn mass_balance() {\n    let cg_old = g3(B_CG_X, B_CG_Y, B_CG_Z);\n    var tw = 0.0;\n    var tm = vec3<f32>(0.0);\n    var tj = Inertia6(vec3<f32>(0.0), vec3<f32>(0.0));\n");
+        for t in &m.tanks {
+            let _ = writeln!(
+                s,
+                "    {{ let c = g({}u); let loc = {}; tw += c; tm += c * loc; tj = add6(tj, point_inertia(c * LB_TO_SLUG, structural_to_body(loc, cg_old))); }}",
+                t.contents,
+                Self::v3(t.location)
+            );
+        }
+        let mb = &m.mass;
+        let _ = writeln!(s, "    let empty = {};\n    let ecg = {};", lit(mb.empty_weight as f32), Self::v3(mb.empty_cg));
+        s.push_str(
+            "    var weight = empty + tw;\n    var moment = vec3<f32>(empty * ecg.x + tm.x, empty * ecg.y + tm.y, empty * ecg.z + tm.z);\n",
+        );
+        for pm in &mb.point_masses {
+            let l = pm.location;
+            let _ = writeln!(
+                s,
+                "    {{ let w = g({}u); let loc = g3({}u, {}u, {}u); weight += w; moment += w * loc; }}",
+                pm.weight, l[0], l[1], l[2]
+            );
+        }
+        s.push_str("    let cg = vec3<f32>(moment.x / weight, moment.y / weight, moment.z / weight);\n");
+        let bi = mb.base_inertia;
+        let _ = writeln!(
+            s,
+            "    var j = Inertia6(vec3<f32>({}, {}, {}), vec3<f32>({}, {}, {}));",
+            lit(bi[0][0] as f32),
+            lit(bi[1][1] as f32),
+            lit(bi[2][2] as f32),
+            lit(bi[0][1] as f32),
+            lit(bi[0][2] as f32),
+            lit(bi[1][2] as f32)
+        );
+        s.push_str("    j = add6(j, point_inertia(empty * LB_TO_SLUG, structural_to_body(ecg, cg)));\n");
+        for pm in &mb.point_masses {
+            let l = pm.location;
+            let o = pm.own_inertia;
+            let _ = writeln!(
+                s,
+                "    {{ let w = g({}u); let loc = g3({}u, {}u, {}u); j = add6(j, point_inertia(w * LB_TO_SLUG, structural_to_body(loc, cg))); j = add6(j, Inertia6(vec3<f32>({}, {}, {}), vec3<f32>(0.0))); }}",
+                pm.weight,
+                l[0],
+                l[1],
+                l[2],
+                lit(o[0][0] as f32),
+                lit(o[1][1] as f32),
+                lit(o[2][2] as f32)
+            );
+        }
+        s.push_str("    j = add6(j, tj);\n    mass_finish(weight, cg, j, tw);\n}\n\n");
+        self.out.push_str(&s);
+    }
+
+    pub(super) fn engines(&mut self) {
+        let m = self.m;
+        let mut s = String::new();
+        for (k, e) in m.engines.iter().enumerate() {
+            let p = &e.turbine;
+            let sl = &e.slots;
+            let _ = writeln!(
+                s,
+                "const ENGINE_{k} = TurbineP({}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}u, {}u, {}u, {}u, {}u, {}u, {}u, {}u, {}u, {}u, {}u, {}u);",
+                lit(p.mil_thrust),
+                lit(p.max_thrust),
+                lit(p.bypass_ratio),
+                lit(p.bleed),
+                lit(p.tsfc),
+                lit(p.atsfc),
+                lit(p.idle_n1),
+                lit(p.idle_n2),
+                lit(p.max_n1),
+                lit(p.max_n2),
+                u(p.augmented as u32),
+                u(p.aug_method),
+                u(p.injected as u32),
+                lit(p.injection_time),
+                lit(p.injection_n1_inc),
+                lit(p.injection_n2_inc),
+                u(p.disable_windmill as u32),
+                lit(p.idle_fuel_flow),
+                opt(p.idle_thrust_fn),
+                opt(p.mil_thrust_fn),
+                opt(p.aug_thrust_fn),
+                opt(p.injection_fn),
+                opt(p.n1_spool_up_fn),
+                opt(p.n1_spool_down_fn),
+                opt(p.n2_spool_up_fn),
+                opt(p.n2_spool_down_fn),
+                opt(p.tsfc_fn),
+                opt(p.atsfc_fn),
+                sl.thrust,
+                sl.n1,
+                sl.n2,
+                sl.fuel_flow_pph,
+                sl.running,
+                sl.starved,
+                sl.augmentation,
+                sl.injection_cmd,
+                sl.injection_timer,
+                sl.epr,
+                sl.spooled,
+                sl.throttle_pos
+            );
+        }
+        s.push_str("\nfn throttle_copy() {\n");
+        for e in &m.engines {
+            let _ = writeln!(s, "    put({}u, g({}u));", e.slots.throttle_pos, e.slots.throttle_cmd);
+        }
+        s.push_str("}\n\nfn apply_throttles(d: f32) {\n");
+        for e in &m.engines {
+            let _ = writeln!(s, "    ctl_step({}u, d, 0.0, 1.0);", e.slots.throttle_cmd);
+        }
+        s.push_str("}\n\n");
+        // Fuel drawn from the feed tanks (propulsion.rs `consume_fuel`).
+        for (k, e) in m.engines.iter().enumerate() {
+            let sl = &e.slots;
+            let _ = writeln!(
+                s,
+                "fn consume_fuel_{k}(dt: f32) {{\n    let ff = g({}u) / 3600.0;\n    put({}u, ff);\n    var best = 0xffffffffu;",
+                sl.fuel_flow_pph, sl.fuel_flow_pps
+            );
+            let feeds: Vec<&crate::fdm::ir::Tank> = e.feeds.iter().map(|&t| &m.tanks[t as usize]).collect();
+            for t in &feeds {
+                if t.priority != 0 {
+                    let _ = writeln!(
+                        s,
+                        "    if g({}u) > {} && {}u < best {{ best = {}u; }}",
+                        t.contents,
+                        lit(t.unusable),
+                        t.priority,
+                        t.priority
+                    );
+                }
+            }
+            let _ = writeln!(
+                s,
+                "    if best == 0xffffffffu {{ put({}u, 1.0); return; }}\n    put({}u, 0.0);\n    var n = 0.0;",
+                sl.starved, sl.starved
+            );
+            for t in &feeds {
+                let _ = writeln!(s, "    if {}u == best && g({}u) > {} {{ n += 1.0; }}", t.priority, t.contents, lit(t.unusable));
+            }
+            s.push_str("    let burn = ff * dt;\n");
+            for t in &feeds {
+                let _ = writeln!(
+                    s,
+                    "    if {}u == best && g({}u) > {} {{ let now = g({}u); put({}u, max(max(now - burn / n, min({}, now)), 0.0)); }}",
+                    t.priority,
+                    t.contents,
+                    lit(t.unusable),
+                    t.contents,
+                    t.contents,
+                    lit(t.unusable)
+                );
+            }
+            let _ = writeln!(s, "    put({}u, g({}u) + burn);\n}}\n", sl.fuel_used, sl.fuel_used);
+        }
+        s.push_str("fn propulsion(dt: f32, trim: bool) {\n    let cg = g3(B_CG_X, B_CG_Y, B_CG_Z);\n    var f = vec3<f32>(0.0);\n    var mo = vec3<f32>(0.0);\n");
+        for (k, e) in m.engines.iter().enumerate() {
+            let sl = &e.slots;
+            let _ = writeln!(
+                s,
+                "    {{ let thrust = turbine(ENGINE_{k}, dt, trim) * cos(g({}u)); let sp = sin(g({}u)); let cp = cos(g({}u)); let sy = sin(g({}u)); let cy = cos(g({}u)); let fe = vec3<f32>(thrust * cp * cy, thrust * cp * sy, -thrust * sp); let r = structural_to_body({}, cg); let me = crossv(r, fe); f += fe; mo += me; if !trim && dt > 0.0 {{ consume_fuel_{k}(dt); }} }}",
+                sl.reverser_angle,
+                sl.pitch_angle,
+                sl.pitch_angle,
+                sl.yaw_angle,
+                sl.yaw_angle,
+                Self::v3(e.thruster.location)
+            );
+        }
+        s.push_str("    put(B_FBX_PROP, f.x);\n    put(B_FBY_PROP, f.y);\n    put(B_FBZ_PROP, f.z);\n    put(B_L_PROP, mo.x);\n    put(B_M_PROP, mo.y);\n    put(B_N_PROP, mo.z);\n}\n\n");
+        self.out.push_str(&s);
+    }
+
+    pub(super) fn external(&mut self) {
+        let m = self.m;
+        let mut s = String::from("fn external_forces() {\n    var f = vec3<f32>(0.0);\n    var mo = vec3<f32>(0.0);\n");
+        if !m.external.is_empty() {
+            let any = m.external.iter().map(|x| format!("g({}u) != 0.0", x.magnitude)).collect::<Vec<_>>().join(" || ");
+            let _ = writeln!(s, "    if {any} {{\n        let cg = g3(B_CG_X, B_CG_Y, B_CG_Z);\n        let c = dcm_n2b(quat());\n        let alpha = g(B_ALPHA_RAD);\n        let beta = g(B_BETA_RAD);");
+            for x in &m.external {
+                let d = x.direction;
+                let fb = match x.frame {
+                    Frame::Local => "mulv(c, v)".to_string(),
+                    other => format!("to_body({}u, alpha, beta, v)", frame_code(other)),
+                };
+                let _ = writeln!(
+                    s,
+                    "        {{ let mag = g({}u); if mag != 0.0 {{ let d = g3({}u, {}u, {}u); let v = vec3<f32>(mag * d.x, mag * d.y, mag * d.z); let fb = {fb}; let r = structural_to_body({}, cg); let t = crossv(r, fb); f += fb; mo += t; }} }}",
+                    x.magnitude,
+                    d[0],
+                    d[1],
+                    d[2],
+                    Self::v3(x.location)
+                );
+            }
+            s.push_str("    }\n");
+        }
+        s.push_str("    put(B_FBX_EXT, f.x);\n    put(B_FBY_EXT, f.y);\n    put(B_FBZ_EXT, f.z);\n    put(B_L_EXT, mo.x);\n    put(B_M_EXT, mo.y);\n    put(B_N_EXT, mo.z);\n}\n\n");
+        self.out.push_str(&s);
+    }
+}
