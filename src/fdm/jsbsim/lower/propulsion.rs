@@ -1,0 +1,157 @@
+//! Propulsion: the tanks' and engines' properties (defined before any read is resolved),
+//! then the propulsion phase: each turbine's functions evaluated and its parameters read
+//! with JSBSim's defaults.
+
+use super::super::aircraft::EngineAst;
+use super::super::Parts;
+use super::builder::{Builder, Phase};
+use crate::fdm::ir::{Engine, EngineSlots, Op, Slot, Tank, Thruster, TurbineParams};
+use crate::fdm::props::b;
+
+/// Defines each tank's properties and the total fuel.
+pub(super) fn define_tanks(bld: &mut Builder, parts: &Parts) -> Vec<Tank> {
+    let tanks: Vec<Tank> = parts
+        .tanks
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            let contents = bld.define(&format!("propulsion/{}/contents-lbs", indexed("tank", i)), t.contents);
+            let cap = bld.define(&format!("propulsion/{}/capacity-lbs", indexed("tank", i)), t.capacity);
+            bld.slots[cap as usize].constant = true;
+            bld.define(&format!("propulsion/{}/priority", indexed("tank", i)), t.priority as f64);
+            Tank { contents, capacity: t.capacity as f32, unusable: t.unusable as f32, location: t.location, priority: t.priority }
+        })
+        .collect();
+    let total_fuel: f64 = parts.tanks.iter().map(|t| t.contents).sum();
+    bld.set_init(b::TOTAL_FUEL, total_fuel);
+    tanks
+}
+
+/// Defines each engine's properties and state slots.
+pub(super) fn define_engine_slots(bld: &mut Builder, parts: &Parts) -> Vec<EngineSlots> {
+    let mut engine_slots = Vec::new();
+    for (i, _) in parts.engines.iter().enumerate() {
+        let p = |w: &str| engine_prop(i, w);
+        let s = EngineSlots {
+            thrust: bld.define(&p("thrust-lbs"), 0.0),
+            n1: bld.define(&p("n1"), 0.0),
+            n2: bld.define(&p("n2"), 0.0),
+            fuel_flow_pph: bld.define(&p("fuel-flow-rate-pph"), 0.0),
+            fuel_flow_pps: bld.define(&p("fuel-flow-rate-pps"), 0.0),
+            fuel_used: bld.define(&p("fuel-used-lbs"), 0.0),
+            running: bld.define(&p("set-running"), 0.0),
+            starved: bld.define(&p("starved"), 0.0),
+            augmentation: bld.define(&p("augmentation"), 0.0),
+            injection_cmd: bld.define(&p("injection_cmd"), 0.0),
+            injection_timer: bld.define(&p("InjectionTimer"), 0.0),
+            epr: bld.define(&p("EPR"), 1.0),
+            cutoff: bld.define(&p("cutoff_cmd"), 0.0),
+            starter: bld.define(&p("starter_cmd"), 0.0),
+            spooled: bld.internal("spooled", 0.0),
+            throttle_cmd: bld.define(&indexed("fcs/throttle-cmd-norm", i), 0.0),
+            throttle_pos: bld.define(&indexed("fcs/throttle-pos-norm", i), 0.0),
+            reverser_angle: bld.define(&p("reverser-angle-rad"), 0.0),
+            pitch_angle: bld.define(&p("pitch-angle-rad"), parts.engines[i].thruster_orient[1]),
+            yaw_angle: bld.define(&p("yaw-angle-rad"), parts.engines[i].thruster_orient[2]),
+        };
+        for w in ["mixture-cmd-norm", "mixture-pos-norm", "advance-cmd-norm", "advance-pos-norm", "feather-cmd-norm", "feather-pos-norm"] {
+            bld.define(&indexed(&format!("fcs/{w}"), i), if w.starts_with("mixture") { 1.0 } else { 0.0 });
+        }
+        engine_slots.push(s);
+    }
+    engine_slots
+}
+
+/// Lowers the propulsion phase: every engine's functions and parameters. Returns the engines
+/// and the phase's ops.
+pub(super) fn lower_engines(bld: &mut Builder, parts: &Parts, engine_slots: &[EngineSlots], tanks: &[Tank]) -> (Vec<Engine>, Vec<Op>) {
+    bld.memo.clear();
+    bld.located.clear();
+    bld.cse.clear();
+    bld.cse_on = true;
+    let mut engines = Vec::new();
+    for (i, e) in parts.engines.iter().enumerate() {
+        let fn_slot = |bld: &mut Builder, base: &str| -> Option<Slot> {
+            let name = engine_prop(i, base);
+            bld.functions.contains_key(&name).then(|| bld.eval_function(&name, Phase::Propulsion))
+        };
+        for f in &e.turbine.functions {
+            if let Some(n) = &f.name {
+                bld.eval_function(n, Phase::Propulsion);
+            }
+        }
+        let turbine = TurbineParams {
+            mil_thrust: turbine_number(e, "milthrust", 10000.0),
+            max_thrust: turbine_number(e, "maxthrust", 10000.0),
+            bypass_ratio: turbine_number(e, "bypassratio", 0.0),
+            bleed: turbine_number(e, "bleed", 0.0),
+            tsfc: turbine_number(e, "tsfc", 0.8),
+            atsfc: turbine_number(e, "atsfc", 1.7),
+            idle_n1: turbine_number(e, "idlen1", 30.0),
+            idle_n2: turbine_number(e, "idlen2", 60.0),
+            max_n1: turbine_number(e, "maxn1", 100.0),
+            max_n2: turbine_number(e, "maxn2", 100.0),
+            augmented: turbine_number(e, "augmented", 0.0) != 0.0,
+            aug_method: turbine_number(e, "augmethod", 0.0) as u32,
+            injected: turbine_number(e, "injected", 0.0) != 0.0,
+            injection_time: turbine_number(e, "injection-time", 30.0),
+            injection_n1_inc: turbine_number(e, "injection-N1-inc", 0.0),
+            injection_n2_inc: turbine_number(e, "injection-N2-inc", 0.0),
+            disable_windmill: turbine_number(e, "disable-windmill", 0.0) != 0.0,
+            idle_fuel_flow: turbine_number(e, "milthrust", 10000.0).powf(0.2) * 107.0,
+            idle_thrust_fn: fn_slot(bld, "IdleThrust"),
+            mil_thrust_fn: fn_slot(bld, "MilThrust"),
+            aug_thrust_fn: fn_slot(bld, "AugThrust"),
+            injection_fn: fn_slot(bld, "Injection"),
+            n1_spool_up_fn: fn_slot(bld, "N1SpoolUp"),
+            n1_spool_down_fn: fn_slot(bld, "N1SpoolDown"),
+            n2_spool_up_fn: fn_slot(bld, "N2SpoolUp"),
+            n2_spool_down_fn: fn_slot(bld, "N2SpoolDown"),
+            tsfc_fn: e.turbine.tsfc_fn.as_ref().and_then(|f| f.name.clone()).map(|n| bld.eval_function(&n, Phase::Propulsion)),
+            atsfc_fn: e.turbine.atsfc_fn.as_ref().and_then(|f| f.name.clone()).map(|n| bld.eval_function(&n, Phase::Propulsion)),
+        };
+        if turbine.idle_thrust_fn.is_none() || turbine.mil_thrust_fn.is_none() {
+            bld.issue(&e.loc, "turbine_engine needs IdleThrust and MilThrust functions");
+        }
+        if turbine.augmented && turbine.aug_thrust_fn.is_none() {
+            bld.issue(&e.loc, "an augmented turbine_engine needs an AugThrust function");
+        }
+        if turbine.augmented && turbine.aug_method > 2 {
+            bld.issue(&e.loc, format!("augmethod {} is not 0, 1 or 2", turbine.aug_method));
+        }
+        engines.push(Engine {
+            name: e.turbine.name.clone(),
+            turbine,
+            thruster: Thruster { location: e.thruster_location, orient: e.thruster_orient },
+            feeds: e.feeds.clone(),
+            slots: engine_slots[i].clone(),
+        });
+        for &f in &e.feeds {
+            if f as usize >= tanks.len() {
+                bld.issue(&e.loc, format!("engine feeds from tank {f}, but there are {} tanks", tanks.len()));
+            }
+        }
+    }
+    (engines, std::mem::take(&mut bld.ops))
+}
+
+/// JSBSim's turbine defaults for an element absent from the file.
+pub(super) fn turbine_number(e: &EngineAst, key: &str, default: f64) -> f32 {
+    *e.turbine.numbers.get(key).unwrap_or(&default) as f32
+}
+
+pub(super) fn engine_prop(i: usize, what: &str) -> String {
+    if i == 0 {
+        format!("propulsion/engine/{what}")
+    } else {
+        format!("propulsion/engine[{i}]/{what}")
+    }
+}
+
+pub(super) fn indexed(base: &str, i: usize) -> String {
+    if i == 0 {
+        base.to_string()
+    } else {
+        format!("{base}[{i}]")
+    }
+}
