@@ -2,8 +2,7 @@
 //! temporaries, shared constants), name resolution of property reads, named functions
 //! evaluated once per phase, and assignment into a slot.
 
-use super::super::function::FunctionAst;
-use super::super::function::PropRef;
+use super::super::function::{FunctionAst, PropRef};
 use super::super::xml::Loc;
 use crate::error::LoadIssue;
 use crate::fdm::ir::{Located, Op, Slot, SlotInfo, Table, UnFn};
