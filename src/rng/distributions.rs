@@ -53,7 +53,7 @@ impl Distribution<f32> for BoxMuller {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rng::Pcg32;
+    use crate::rng::pcg::Pcg32;
     use rand::RngCore;
 
     /// rand's standard f32 is the project's uniform: the top 24 bits of one draw × 2⁻²⁴.
@@ -63,6 +63,12 @@ mod tests {
         for _ in 0..1000 {
             assert_eq!(a.random::<f32>(), (b.next_u32() >> 8) as f32 * (1.0 / 16_777_216.0));
         }
+    }
+
+    #[test]
+    fn below_is_in_range() {
+        let mut r = Pcg32::new(1, 1);
+        assert!((0..1000).all(|_| r.sample(Below(7)) < 7));
     }
 
     #[test]

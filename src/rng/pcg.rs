@@ -51,8 +51,6 @@ impl RngCore for Pcg32 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rng::Below;
-    use rand::Rng;
 
     #[test]
     fn pcg32_reference_stream() {
@@ -60,11 +58,5 @@ mod tests {
         let mut r = Pcg32::new(42, 54);
         assert_eq!(r.next_u32(), 0xa15c_02b7);
         assert_eq!(r.next_u32(), 0x7b47_f409);
-    }
-
-    #[test]
-    fn below_is_in_range() {
-        let mut r = Pcg32::new(1, 1);
-        assert!((0..1000).all(|_| r.sample(Below(7)) < 7));
     }
 }

@@ -1,0 +1,16 @@
+//! `<system>`, `<autopilot>` and `<flight_control>` content parsed: channels of components
+//! (JSBSim FGFCSComponent family) into [`Component`]s; lowering is in [`super::lower`].
+//!
+//! `types` holds the parsed types; `channels` parses blocks and channels, `components`
+//! each component, `conditions` a switch's tests, `values` parameter values.
+
+mod channels;
+mod components;
+mod conditions;
+mod types;
+mod values;
+
+pub use channels::parse_block;
+pub use components::parse_component;
+pub use types::*;
+pub use values::{output_name, param_text};
