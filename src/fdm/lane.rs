@@ -1,9 +1,11 @@
 //! One instance's view of a chunk of the CPU executor: slot reads and writes for the fixed
 //! per-lane kernels (atmosphere, eom, aux, mass, propulsion, turbine, forces), which run per
 //! instance as a WGSL invocation does. It lives beside the kernels, not in `cpu/`, so the
-//! kernels do not depend on the executor that loops over them.
+//! kernels do not depend on the executor that loops over them. Three slots read or write as
+//! a glam `Vec3` ([`Lane::v3`], [`Lane::set_v3`]), as `g3` and three `put`s do in WGSL.
 
 use crate::fdm::ir::Slot;
+use glam::Vec3;
 
 /// Lane `i` of a chunk of `w` lanes. Reads and writes are unchecked: a chunk holds
 /// `n_slots * w` values and [`crate::fdm::cpu::Batch::new`] checks that every slot a kernel
@@ -37,6 +39,20 @@ impl Lane<'_> {
     #[inline(always)]
     pub fn g3(&self, s: [Slot; 3]) -> [f32; 3] {
         [self.g(s[0]), self.g(s[1]), self.g(s[2])]
+    }
+
+    /// Reads three slots as a vector (WGSL's `g3`).
+    #[inline(always)]
+    pub fn v3(&self, s: [Slot; 3]) -> Vec3 {
+        Vec3::new(self.g(s[0]), self.g(s[1]), self.g(s[2]))
+    }
+
+    /// Writes a vector to three slots.
+    #[inline(always)]
+    pub fn set_v3(&mut self, s: [Slot; 3], v: Vec3) {
+        self.s(s[0], v.x);
+        self.s(s[1], v.y);
+        self.s(s[2], v.z);
     }
 }
 
