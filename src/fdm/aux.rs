@@ -2,11 +2,13 @@
 //! pressures, Mach numbers, calibrated and equivalent airspeed, pilot accelerations and the
 //! reference-length ratios the aerodynamics use. α̇ and β̇ use the body accelerations of the
 //! previous frame, and the pilot accelerations last frame's body acceleration, as in JSBSim.
+//! The vector terms (height over span, pilot accelerations) are glam `Vec3`/`Mat3` algebra.
 
 use crate::fdm::atmosphere::{G0, GAMMA, P_SL, R_AIR, T_SL};
-use crate::fdm::lane::Lane;
-use crate::fdm::eom::{cross, dcm_n2b};
+use crate::fdm::eom::{dcm_n2b, quat};
 use crate::fdm::ir::Metrics;
+use crate::fdm::lane::Lane;
+use crate::fdm::mass::structural_to_body;
 use crate::fdm::props::b;
 
 /// Knots per ft/s.
@@ -56,16 +58,16 @@ pub fn auxiliary(l: &mut Lane, m: &Metrics) {
     }
     l.s(b::THETADOT, q * cphi - r * sphi);
     // Ground speed, track and flight-path angle.
-    let vned = [l.g(b::VN), l.g(b::VE), l.g(b::VD)];
-    let vg = (vned[0] * vned[0] + vned[1] * vned[1]).sqrt();
+    let vned = l.v3([b::VN, b::VE, b::VD]);
+    let vg = (vned.x * vned.x + vned.y * vned.y).sqrt();
     l.s(b::VG, vg);
-    l.s(b::NED_VEL_MAG, (vg * vg + vned[2] * vned[2]).sqrt());
-    let mut psi_gt = vned[1].atan2(vned[0]);
+    l.s(b::NED_VEL_MAG, (vg * vg + vned.z * vned.z).sqrt());
+    let mut psi_gt = vned.y.atan2(vned.x);
     if psi_gt < 0.0 {
         psi_gt += std::f32::consts::TAU;
     }
     l.s(b::PSI_GT_RAD, psi_gt);
-    let gamma = if vg > 0.0 || vned[2] != 0.0 { (-vned[2]).atan2(vg) } else { 0.0 };
+    let gamma = if vg > 0.0 || vned.z != 0.0 { (-vned.z).atan2(vg) } else { 0.0 };
     l.s(b::GAMMA_RAD, gamma);
     l.s(b::GAMMA_DEG, gamma.to_degrees());
     let vt = (u * u + v * v + w * w).sqrt();
@@ -128,11 +130,10 @@ pub fn auxiliary(l: &mut Lane, m: &Metrics) {
     if nu > 0.0 {
         l.s(b::REYNOLDS, vt * l.g(b::CBARW) / nu);
     }
-    // Height over span.
-    let cg = [l.g(b::CG_X), l.g(b::CG_Y), l.g(b::CG_Z)];
-    let rp = crate::fdm::mass::structural_to_body([l.g(b::ARP_X), l.g(b::ARP_Y), l.g(b::ARP_Z)], cg);
-    let c = dcm_n2b([l.g(b::Q0), l.g(b::Q1), l.g(b::Q2), l.g(b::Q3)]);
-    let rp_down = c[0][2] * rp[0] + c[1][2] * rp[1] + c[2][2] * rp[2];
+    // Height over span: the aerodynamic reference point's height above the CG.
+    let cg = l.v3([b::CG_X, b::CG_Y, b::CG_Z]);
+    let rp = structural_to_body(l.v3([b::ARP_X, b::ARP_Y, b::ARP_Z]), cg);
+    let rp_down = (dcm_n2b(quat(l)).transpose() * rp).z;
     let agl = l.g(b::H_AGL_FT);
     let span = l.g(b::BW);
     if span > 0.0 {
@@ -140,22 +141,16 @@ pub fn auxiliary(l: &mut Lane, m: &Metrics) {
         l.s(b::H_B_MAC, (agl - rp_down) / span);
     }
     // Pilot accelerations: last frame's body acceleration plus rotation terms at the eye.
-    let acc = [l.g(b::BODY_AX), l.g(b::BODY_AY), l.g(b::BODY_AZ)];
-    let eye = crate::fdm::mass::structural_to_body([l.g(b::EYE_X), l.g(b::EYE_Y), l.g(b::EYE_Z)], cg);
-    let wi = [l.g(b::PI), l.g(b::QI), l.g(b::RI)];
-    let wd = [l.g(b::PIDOT), l.g(b::QIDOT), l.g(b::RIDOT)];
-    let t1 = cross(wd, eye);
-    let t2 = cross(wi, cross(wi, eye));
-    let ap = [acc[0] + t1[0] + t2[0], acc[1] + t1[1] + t2[1], acc[2] + t1[2] + t2[2]];
-    l.s(b::A_PILOT_X, ap[0]);
-    l.s(b::A_PILOT_Y, ap[1]);
-    l.s(b::A_PILOT_Z, ap[2]);
-    l.s(b::N_PILOT_X, ap[0] / G0);
-    l.s(b::N_PILOT_Y, ap[1] / G0);
-    l.s(b::N_PILOT_Z, ap[2] / G0);
-    l.s(b::NX, acc[0] / G0);
-    l.s(b::NY, acc[1] / G0);
-    l.s(b::NZ, -acc[2] / G0);
+    let acc = l.v3([b::BODY_AX, b::BODY_AY, b::BODY_AZ]);
+    let eye = structural_to_body(l.v3([b::EYE_X, b::EYE_Y, b::EYE_Z]), cg);
+    let wi = l.v3([b::PI, b::QI, b::RI]);
+    let wd = l.v3([b::PIDOT, b::QIDOT, b::RIDOT]);
+    let ap = acc + wd.cross(eye) + wi.cross(wi.cross(eye));
+    l.set_v3([b::A_PILOT_X, b::A_PILOT_Y, b::A_PILOT_Z], ap);
+    l.set_v3([b::N_PILOT_X, b::N_PILOT_Y, b::N_PILOT_Z], ap / G0);
+    l.s(b::NX, acc.x / G0);
+    l.s(b::NY, acc.y / G0);
+    l.s(b::NZ, -acc.z / G0);
 }
 
 #[cfg(test)]

@@ -1,6 +1,9 @@
 //! The Earth as JSBSim models it: the WGS-84 ellipsoid, J2 gravitation and rotation.
 //! Positions are kept as geodetic latitude/longitude offsets from a per-instance reference
-//! plus altitude, so every quantity stays small enough for f32.
+//! plus altitude, so every quantity stays small enough for f32. Vectors in local NED axes
+//! are glam `Vec3`s.
+
+use glam::Vec3;
 
 /// Semi-major axis (ft), JSBSim's value.
 pub const A: f64 = 20_925_646.325_46;
@@ -46,7 +49,7 @@ pub fn geocentric(sin_lat: f32, cos_lat: f32, h: f32) -> (f32, f32) {
 /// Gravitational plus centrifugal acceleration in local NED axes (ft/s²), and the
 /// gravitational magnitude alone, at geodetic latitude φ and altitude h. Gravitation is
 /// JSBSim's J2 model; the centrifugal term is −Ω×(Ω×r).
-pub fn gravity_ned(sin_lat: f32, cos_lat: f32, h: f32) -> ([f32; 3], f32) {
+pub fn gravity_ned(sin_lat: f32, cos_lat: f32, h: f32) -> (Vec3, f32) {
     let (r, sgc, cgc) = geocentric_sc(sin_lat, cos_lat, h);
     let ar = A as f32 / r;
     let k = 1.5 * J2 as f32 * ar * ar;
@@ -57,22 +60,22 @@ pub fn gravity_ned(sin_lat: f32, cos_lat: f32, h: f32) -> ([f32; 3], f32) {
     // Radial unit in NED: tilted toward the equator by δ = φ - φc from the geodetic up.
     let sd = sin_lat * cgc - cos_lat * sgc;
     let cd = cos_lat * cgc + sin_lat * sgc;
-    let r_hat = [-sd, 0.0, -cd];
-    let z_hat = [cos_lat, 0.0, -sin_lat];
-    let g = [-gm_r2 * (radial * r_hat[0] + polar * z_hat[0]), 0.0, -gm_r2 * (radial * r_hat[2] + polar * z_hat[2])];
+    let r_hat = Vec3::new(-sd, 0.0, -cd);
+    let z_hat = Vec3::new(cos_lat, 0.0, -sin_lat);
+    // Both lie in the meridian plane: only the north and down components are computed.
+    let gx = -gm_r2 * (radial * r_hat.x + polar * z_hat.x);
+    let gz = -gm_r2 * (radial * r_hat.z + polar * z_hat.z);
     // Centrifugal: Ω² r cosφc outward from the axis; that direction in NED is (-sinφ, 0, -cosφ).
     let om2 = (OMEGA * OMEGA) as f32;
     let c = om2 * r * cgc;
-    let total = [g[0] - c * sin_lat, 0.0, g[2] - c * cos_lat];
-    let mag = (g[0] * g[0] + g[2] * g[2]).sqrt();
-    (total, mag)
+    (Vec3::new(gx - c * sin_lat, 0.0, gz - c * cos_lat), (gx * gx + gz * gz).sqrt())
 }
 
 /// Earth rotation vector in local NED axes (rad/s).
 #[inline]
-pub fn omega_ned(sin_lat: f32, cos_lat: f32) -> [f32; 3] {
+pub fn omega_ned(sin_lat: f32, cos_lat: f32) -> Vec3 {
     let w = OMEGA as f32;
-    [w * cos_lat, 0.0, -w * sin_lat]
+    Vec3::new(w * cos_lat, 0.0, -w * sin_lat)
 }
 
 #[cfg(test)]

@@ -5,8 +5,9 @@ use crate::fdm::atmosphere;
 use crate::fdm::aux::{mach_from_impact_pressure, pitot_total_pressure};
 use crate::fdm::cpu::{Batch, Mode};
 use crate::fdm::earth;
-use crate::fdm::eom::{dcm_n2b, mul, mul_t, quat_from_euler};
+use crate::fdm::eom::{dcm_n2b, quat_from_euler, to_quat};
 use crate::fdm::props::b;
+use glam::Vec3;
 
 /// How the initial speed is given.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -104,20 +105,20 @@ pub fn set_attitude_velocity(batch: &mut Batch, inst: usize, ic: &InitialConditi
     for (s, v) in [b::Q0, b::Q1, b::Q2, b::Q3].into_iter().zip(q) {
         batch.set(s, inst, v);
     }
-    let c = dcm_n2b(q);
+    let c = dcm_n2b(to_quat(q));
     let (sa, ca) = ic.alpha.sin_cos();
     let (sb, cb) = ic.beta.sin_cos();
-    let uvw = [vt * ca * cb, vt * sb, vt * sa * cb];
-    let vn = mul_t(&c, uvw);
-    batch.set(b::VN, inst, vn[0]);
-    batch.set(b::VE, inst, vn[1]);
-    batch.set(b::VD, inst, vn[2]);
+    let uvw = Vec3::new(vt * ca * cb, vt * sb, vt * sa * cb);
+    let vn = c.transpose() * uvw;
+    batch.set(b::VN, inst, vn.x);
+    batch.set(b::VE, inst, vn.y);
+    batch.set(b::VD, inst, vn.z);
     let lat = batch.get(b::LAT0, inst) + batch.get(b::DLAT, inst);
     let (sl, cl) = lat.sin_cos();
-    let om_b = mul(&c, earth::omega_ned(sl, cl));
-    batch.set(b::PI, inst, om_b[0]);
-    batch.set(b::QI, inst, om_b[1]);
-    batch.set(b::RI, inst, om_b[2]);
+    let om_b = c * earth::omega_ned(sl, cl);
+    batch.set(b::PI, inst, om_b.x);
+    batch.set(b::QI, inst, om_b.y);
+    batch.set(b::RI, inst, om_b.z);
 }
 
 /// Starts every engine of every instance (`propulsion/set-running = -1`): JSBSim's

@@ -2,100 +2,96 @@
 //! contents. As in JSBSim, the tanks' contents are those after the previous frame's
 //! Propulsion run, and their parallel-axis terms use the CG of the previous frame.
 
-use crate::fdm::lane::Lane;
 use crate::fdm::ir::{MassBalance, Tank};
+use crate::fdm::lane::Lane;
 use crate::fdm::props::b;
+use glam::Vec3;
 
 /// Pounds to slugs (1 / 32.174049).
 pub const LB_TO_SLUG: f32 = 1.0 / 32.174_05;
 
 /// Structural (in, x aft, z up) offset from the CG to body axes (ft, x fwd, z down).
 #[inline]
-pub fn structural_to_body(r: [f32; 3], cg: [f32; 3]) -> [f32; 3] {
-    [-(r[0] - cg[0]) / 12.0, (r[1] - cg[1]) / 12.0, -(r[2] - cg[2]) / 12.0]
+pub fn structural_to_body(r: Vec3, cg: Vec3) -> Vec3 {
+    (r - cg) * Vec3::new(-1.0, 1.0, -1.0) / 12.0
+}
+
+/// Entries of a symmetric inertia matrix: the diagonal (xx, yy, zz) and the products of
+/// inertia (xy, xz, yz), as WGSL's `Inertia6`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Inertia6 {
+    pub d: Vec3,
+    pub o: Vec3,
 }
 
 /// Parallel-axis inertia of a point mass `m` (slug) at body offset `v` (ft).
 #[inline]
-pub fn point_inertia(m: f32, v: [f32; 3]) -> [f32; 6] {
-    // xx, yy, zz, xy, xz, yz entries of the inertia matrix.
-    [
-        m * (v[1] * v[1] + v[2] * v[2]),
-        m * (v[0] * v[0] + v[2] * v[2]),
-        m * (v[0] * v[0] + v[1] * v[1]),
-        -m * v[0] * v[1],
-        -m * v[0] * v[2],
-        -m * v[1] * v[2],
-    ]
+pub fn point_inertia(m: f32, v: Vec3) -> Inertia6 {
+    Inertia6 {
+        d: m * Vec3::new(v.y * v.y + v.z * v.z, v.x * v.x + v.z * v.z, v.x * v.x + v.y * v.y),
+        o: Vec3::new(-m * v.x * v.y, -m * v.x * v.z, -m * v.y * v.z),
+    }
 }
 
-fn add(a: &mut [f32; 6], b: [f32; 6]) {
-    for k in 0..6 {
-        a[k] += b[k];
-    }
+/// Sum of two inertias about the same point.
+#[inline]
+pub fn add6(a: Inertia6, b: Inertia6) -> Inertia6 {
+    Inertia6 { d: a.d + b.d, o: a.o + b.o }
 }
 
 /// Runs MassBalance for one lane.
 pub fn mass_balance(l: &mut Lane, mb: &MassBalance, tanks: &[Tank]) {
-    let f = |v: [f64; 3]| [v[0] as f32, v[1] as f32, v[2] as f32];
-    let cg_old = [l.g(b::CG_X), l.g(b::CG_Y), l.g(b::CG_Z)];
+    let f = |v: [f64; 3]| Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32);
+    let cg_old = l.v3([b::CG_X, b::CG_Y, b::CG_Z]);
     // Tanks, with last frame's CG.
     let mut tw = 0.0;
-    let mut tm = [0.0f32; 3];
-    let mut tj = [0.0f32; 6];
+    let mut tm = Vec3::ZERO;
+    let mut tj = Inertia6::default();
     for t in tanks {
         let c = l.g(t.contents);
         let loc = f(t.location);
         tw += c;
-        for k in 0..3 {
-            tm[k] += c * loc[k];
-        }
-        add(&mut tj, point_inertia(c * LB_TO_SLUG, structural_to_body(loc, cg_old)));
+        tm += c * loc;
+        tj = add6(tj, point_inertia(c * LB_TO_SLUG, structural_to_body(loc, cg_old)));
     }
     let empty = mb.empty_weight as f32;
     let ecg = f(mb.empty_cg);
     let mut weight = empty + tw;
-    let mut moment = [empty * ecg[0] + tm[0], empty * ecg[1] + tm[1], empty * ecg[2] + tm[2]];
+    let mut moment = empty * ecg + tm;
     for pm in &mb.point_masses {
         let w = l.g(pm.weight);
-        let loc = l.g3(pm.location);
         weight += w;
-        for k in 0..3 {
-            moment[k] += w * loc[k];
-        }
+        moment += w * l.v3(pm.location);
     }
-    let cg = [moment[0] / weight, moment[1] / weight, moment[2] / weight];
+    let cg = moment / weight;
     let bi = mb.base_inertia;
-    let mut j = [bi[0][0] as f32, bi[1][1] as f32, bi[2][2] as f32, bi[0][1] as f32, bi[0][2] as f32, bi[1][2] as f32];
-    add(&mut j, point_inertia(empty * LB_TO_SLUG, structural_to_body(ecg, cg)));
+    let mut j = Inertia6 {
+        d: Vec3::new(bi[0][0] as f32, bi[1][1] as f32, bi[2][2] as f32),
+        o: Vec3::new(bi[0][1] as f32, bi[0][2] as f32, bi[1][2] as f32),
+    };
+    j = add6(j, point_inertia(empty * LB_TO_SLUG, structural_to_body(ecg, cg)));
     for pm in &mb.point_masses {
         let w = l.g(pm.weight);
-        let loc = l.g3(pm.location);
-        add(&mut j, point_inertia(w * LB_TO_SLUG, structural_to_body(loc, cg)));
+        j = add6(j, point_inertia(w * LB_TO_SLUG, structural_to_body(l.v3(pm.location), cg)));
         let o = pm.own_inertia;
-        add(&mut j, [o[0][0] as f32, o[1][1] as f32, o[2][2] as f32, 0.0, 0.0, 0.0]);
+        j = add6(j, Inertia6 { d: Vec3::new(o[0][0] as f32, o[1][1] as f32, o[2][2] as f32), o: Vec3::ZERO });
     }
-    add(&mut j, tj);
+    j = add6(j, tj);
     l.s(b::WEIGHT, weight);
     l.s(b::MASS, weight * LB_TO_SLUG);
-    l.s(b::CG_X, cg[0]);
-    l.s(b::CG_Y, cg[1]);
-    l.s(b::CG_Z, cg[2]);
-    let [xx, yy, zz, xy, xz, yz] = j;
-    for (s, v) in [(b::IXX, xx), (b::IYY, yy), (b::IZZ, zz), (b::IXY, xy), (b::IXZ, xz), (b::IYZ, yz)] {
-        l.s(s, v);
-    }
-    // Inverse of the symmetric 3×3 by cofactors.
-    let c00 = yy * zz - yz * yz;
-    let c01 = xz * yz - xy * zz;
-    let c02 = xy * yz - xz * yy;
-    let det = xx * c00 + xy * c01 + xz * c02;
-    let k = 1.0 / det;
-    l.s(b::JINV_XX, c00 * k);
-    l.s(b::JINV_XY, c01 * k);
-    l.s(b::JINV_XZ, c02 * k);
-    l.s(b::JINV_YY, (xx * zz - xz * xz) * k);
-    l.s(b::JINV_YZ, (xy * xz - xx * yz) * k);
-    l.s(b::JINV_ZZ, (xx * yy - xy * xy) * k);
+    l.set_v3([b::CG_X, b::CG_Y, b::CG_Z], cg);
+    l.set_v3([b::IXX, b::IYY, b::IZZ], j.d);
+    l.set_v3([b::IXY, b::IXZ, b::IYZ], j.o);
+    // Inverse of the symmetric J by cofactors: with columns c0, c1, c2, the rows of J⁻¹ are
+    // (c1 × c2, c2 × c0, c0 × c1) / det and det = c0 · (c1 × c2). Only the upper triangle is kept.
+    let (xx, yy, zz, xy, xz, yz) = (j.d.x, j.d.y, j.d.z, j.o.x, j.o.y, j.o.z);
+    let (c0, c1, c2) = (Vec3::new(xx, xy, xz), Vec3::new(xy, yy, yz), Vec3::new(xz, yz, zz));
+    let r0 = c1.cross(c2);
+    let k = 1.0 / c0.dot(r0);
+    l.set_v3([b::JINV_XX, b::JINV_XY, b::JINV_XZ], r0 * k);
+    let (r1, r2) = (c2.cross(c0) * k, c0.cross(c1) * k);
+    l.s(b::JINV_YY, r1.y);
+    l.s(b::JINV_YZ, r1.z);
+    l.s(b::JINV_ZZ, r2.z);
     l.s(b::TOTAL_FUEL, tw);
 }

@@ -2,40 +2,33 @@
 //! moments about the CG, then fuel drawn from the feed tanks of the highest priority that
 //! still hold usable fuel.
 
-use crate::fdm::lane::Lane;
-use crate::fdm::eom::cross;
 use crate::fdm::ir::Model;
+use crate::fdm::lane::Lane;
 use crate::fdm::mass::structural_to_body;
 use crate::fdm::props::b;
 use crate::fdm::turbine::turbine;
+use glam::Vec3;
 
 /// Runs Propulsion (after its functions) for one lane.
 pub fn propulsion(l: &mut Lane, m: &Model, dt: f32, trim: bool) {
-    let cg = [l.g(b::CG_X), l.g(b::CG_Y), l.g(b::CG_Z)];
-    let mut f = [0.0f32; 3];
-    let mut mo = [0.0f32; 3];
+    let cg = l.v3([b::CG_X, b::CG_Y, b::CG_Z]);
+    let mut f = Vec3::ZERO;
+    let mut mo = Vec3::ZERO;
     for e in &m.engines {
         let thrust = turbine(l, e, dt, trim) * l.g(e.slots.reverser_angle).cos();
         let (sp, cp) = l.g(e.slots.pitch_angle).sin_cos();
         let (sy, cy) = l.g(e.slots.yaw_angle).sin_cos();
-        let fe = [thrust * cp * cy, thrust * cp * sy, -thrust * sp];
+        let fe = Vec3::new(thrust * cp * cy, thrust * cp * sy, -thrust * sp);
         let loc = e.thruster.location;
-        let r = structural_to_body([loc[0] as f32, loc[1] as f32, loc[2] as f32], cg);
-        let me = cross(r, fe);
-        for k in 0..3 {
-            f[k] += fe[k];
-            mo[k] += me[k];
-        }
+        let r = structural_to_body(Vec3::new(loc[0] as f32, loc[1] as f32, loc[2] as f32), cg);
+        f += fe;
+        mo += r.cross(fe);
         if !trim && dt > 0.0 {
             consume_fuel(l, m, e, dt);
         }
     }
-    l.s(b::FBX_PROP, f[0]);
-    l.s(b::FBY_PROP, f[1]);
-    l.s(b::FBZ_PROP, f[2]);
-    l.s(b::L_PROP, mo[0]);
-    l.s(b::M_PROP, mo[1]);
-    l.s(b::N_PROP, mo[2]);
+    l.set_v3([b::FBX_PROP, b::FBY_PROP, b::FBZ_PROP], f);
+    l.set_v3([b::L_PROP, b::M_PROP, b::N_PROP], mo);
 }
 
 fn consume_fuel(l: &mut Lane, m: &Model, e: &crate::fdm::ir::Engine, dt: f32) {

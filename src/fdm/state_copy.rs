@@ -9,10 +9,11 @@
 //! current values of their inputs and outputs.
 
 use crate::fdm::cpu::Batch;
-use crate::fdm::eom::{cross, dcm_n2b, mul, mul_t, quat_from_euler};
+use crate::fdm::eom::{dcm_n2b, quat_from_euler, to_quat};
 use crate::fdm::ir::Op;
 use crate::fdm::props::b;
 use crate::fdm::{earth, eom};
+use glam::Vec3;
 use std::collections::HashMap;
 
 /// One recorded JSBSim frame: property name → value.
@@ -24,35 +25,33 @@ fn need(f: &Frame, name: &str) -> Result<f32, String> {
 
 /// NED velocity derivative of a recorded frame, from JSBSim's body-relative accelerations:
 /// v̇_n = C_b2n (v̇_b + ω_nb × v_b).
-fn ned_accel(f: &Frame) -> Result<[f32; 3], String> {
+fn ned_accel(f: &Frame) -> Result<Vec3, String> {
+    let need3 = |names: [&str; 3]| -> Result<Vec3, String> { Ok(Vec3::new(need(f, names[0])?, need(f, names[1])?, need(f, names[2])?)) };
     let q = quat_from_euler(need(f, "attitude/phi-rad")?, need(f, "attitude/theta-rad")?, need(f, "attitude/psi-rad")?);
-    let c = dcm_n2b(q);
+    let c = dcm_n2b(to_quat(q));
     let lat = need(f, "position/lat-geod-rad")?;
     let (sl, cl) = lat.sin_cos();
     let h = need(f, "position/h-sl-ft")?;
-    let vn = [need(f, "velocities/v-north-fps")?, need(f, "velocities/v-east-fps")?, need(f, "velocities/v-down-fps")?];
+    let vn = need3(["velocities/v-north-fps", "velocities/v-east-fps", "velocities/v-down-fps"])?;
     let (m, n) = earth::radii(sl);
     let om = earth::omega_ned(sl, cl);
-    let rho = [vn[1] / (n + h), -vn[0] / (m + h), -vn[1] * (sl / cl) / (n + h)];
-    let wn = mul(&c, [om[0] + rho[0], om[1] + rho[1], om[2] + rho[2]]);
-    let wi = [need(f, "velocities/pi-rad_sec")?, need(f, "velocities/qi-rad_sec")?, need(f, "velocities/ri-rad_sec")?];
-    let w_nb = [wi[0] - wn[0], wi[1] - wn[1], wi[2] - wn[2]];
-    let vb = mul(&c, vn);
-    let vbd = [need(f, "accelerations/udot-ft_sec2")?, need(f, "accelerations/vdot-ft_sec2")?, need(f, "accelerations/wdot-ft_sec2")?];
-    let t = cross(w_nb, vb);
-    Ok(mul_t(&c, [vbd[0] + t[0], vbd[1] + t[1], vbd[2] + t[2]]))
+    let rho = Vec3::new(vn.y / (n + h), -vn.x / (m + h), -vn.y * (sl / cl) / (n + h));
+    let wi = need3(["velocities/pi-rad_sec", "velocities/qi-rad_sec", "velocities/ri-rad_sec"])?;
+    let w_nb = wi - c * (om + rho);
+    let vbd = need3(["accelerations/udot-ft_sec2", "accelerations/vdot-ft_sec2", "accelerations/wdot-ft_sec2"])?;
+    Ok(c.transpose() * (vbd + w_nb.cross(c * vn)))
 }
 
-fn position_rates(f: &Frame) -> Result<[f32; 3], String> {
+fn position_rates(f: &Frame) -> Result<Vec3, String> {
     let lat = need(f, "position/lat-geod-rad")?;
     let (sl, cl) = lat.sin_cos();
     let h = need(f, "position/h-sl-ft")?;
     let (m, n) = earth::radii(sl);
-    Ok([
+    Ok(Vec3::new(
         need(f, "velocities/v-north-fps")? / (m + h),
         need(f, "velocities/v-east-fps")? / ((n + h) * cl),
         -need(f, "velocities/v-down-fps")?,
-    ])
+    ))
 }
 
 /// Sets instance `inst` to JSBSim's state after frame `now`; `prev` and `prev2` are the two

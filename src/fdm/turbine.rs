@@ -2,8 +2,8 @@
 //! dynamics by rate-limited seeking, the rpm-squared thrust law, fuel flow, and the three
 //! afterburner methods. Units as JSBSim: lbf, % rpm, pph.
 
-use crate::fdm::lane::Lane;
 use crate::fdm::ir::{Engine, TurbineParams};
+use crate::fdm::lane::Lane;
 use crate::fdm::props::b;
 
 /// Moves `x` toward `target` by at most `up·dt` (rising) or `down·dt` (falling).
