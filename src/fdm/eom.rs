@@ -110,15 +110,8 @@ pub fn propagate(l: &mut Lane, dt: f32) {
     let om = earth::omega_ned(sin_lat, cos_lat);
     let rho = transport_rate(v.x, v.y, sin_lat, cos_lat, h);
     let w = l.v3([b::PI, b::QI, b::RI]) - c * (om + rho);
-    let (p, qq, r) = (w.x, w.y, w.z);
-    let qd = Quat::from_xyzw(
-        0.5 * (q.w * p + q.y * r - q.z * qq),
-        0.5 * (q.w * qq + q.z * p - q.x * r),
-        0.5 * (q.w * r + q.x * qq - q.y * p),
-        -0.5 * (q.x * p + q.y * qq + q.z * r),
-    );
-    let qn = q + qd * dt;
-    set_quat(l, qn / (qn.w * qn.w + qn.x * qn.x + qn.y * qn.y + qn.z * qn.z).sqrt());
+    let qd = q * Quat::from_xyzw(w.x, w.y, w.z, 0.0) * 0.5;
+    set_quat(l, (q + qd * dt).normalize());
     // Inertial body rates: rectangular Euler.
     l.set_v3([b::PI, b::QI, b::RI], l.v3([b::PI, b::QI, b::RI]) + dt * l.v3([b::PIDOT, b::QIDOT, b::RIDOT]));
     // Position: Adams–Bashforth 3 on the current velocity.
