@@ -132,7 +132,7 @@ mod gpu {
 
     use super::Segments;
     use crate::backend::gpu::batch::{bind, FRAMES_PER_DISPATCH};
-    use crate::backend::gpu::codegen::TaskSpec;
+    use crate::backend::gpu::TaskSpec;
     use crate::backend::gpu::{GpuBatch, GpuContext};
     use crate::error::Error;
     use crate::fdm::cpu::{Batch, Mode};

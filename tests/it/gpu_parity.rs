@@ -7,8 +7,8 @@
 use crate::common;
 use crate::gpu_support;
 
-use ftma::backend::gpu::codegen::TaskSpec;
 use ftma::backend::gpu::GpuBatch;
+use ftma::backend::gpu::TaskSpec;
 use ftma::cli::{AircraftIc, TrimChoice};
 use ftma::fdm::cpu::{Batch, Mode};
 use ftma::fdm::props::b;

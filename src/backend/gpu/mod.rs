@@ -1,4 +1,5 @@
-//! The wgpu backend: WGSL generated from the model IR ([`codegen`]) plus the fixed shaders
+//! The wgpu backend: WGSL generated from the model IR (`codegen`, with the layouts Rust owns
+//! in `layout`; both crate-internal) plus the fixed shaders
 //! of `shaders/`, one invocation per aircraft instance. [`batch::GpuBatch`] holds the
 //! instances' state on the device and runs frames (fly, bench, parity tests);
 //! [`rollout::GpuRollout`] flies whole trials of agent pilots (observation, Q-network,
@@ -6,12 +7,15 @@
 //! per trial, or per chunk under a memory budget.
 
 pub mod batch;
-pub mod builtins;
-pub mod codegen;
+pub(crate) mod builtins;
+pub(crate) mod codegen;
 pub mod context;
-pub mod layout;
+pub(crate) mod layout;
 pub mod rollout;
+#[cfg(test)]
+mod tests;
 
 pub use batch::GpuBatch;
+pub use codegen::TaskSpec;
 pub use context::GpuContext;
 pub use rollout::GpuRollout;

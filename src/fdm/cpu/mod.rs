@@ -1,7 +1,7 @@
 //! The batched CPU executor: N instances of one model, in chunks of up to [`ops::MAX_W`]
 //! lanes stored as structure of arrays, chunks spread over threads.
 
-pub mod ops;
+pub(crate) mod ops;
 
 use crate::fdm::atmosphere;
 use crate::fdm::ir::Model;

@@ -1,7 +1,7 @@
 //! The sections of an aircraft file other than systems (metrics, mass balance, ground and
 //! external reactions, propulsion, aerodynamics) parsed into plain structs.
 
-use super::fcs::{self, Param};
+use super::fcs;
 use super::function::{self, FunctionAst};
 use super::xml::{self, Ctx, Loc};
 use crate::fdm::ir::{Frame, Metrics};
@@ -398,12 +398,4 @@ pub fn parse_aero(c: &mut Ctx, n: roxmltree::Node) -> AeroAst {
         }
     }
     a
-}
-
-/// A parameter that must be a plain number here.
-pub fn param_const(p: &Param) -> Option<f64> {
-    match p {
-        Param::Const(v) => Some(*v),
-        Param::Prop(_) => None,
-    }
 }

@@ -5,12 +5,12 @@
 //! structs (`aircraft`, `fcs`, `function`), and lowers them into a [`Model`] (`lower`).
 //! Every problem found in any file is collected, so one error lists them all.
 
-pub mod aircraft;
-pub mod fcs;
-pub mod function;
-pub mod lower;
+pub(crate) mod aircraft;
+pub(crate) mod fcs;
+pub(crate) mod function;
+pub(crate) mod lower;
 pub mod root;
-pub mod xml;
+pub(crate) mod xml;
 
 use crate::error::{Error, LoadIssue};
 use crate::fdm::ir::Model;
@@ -68,7 +68,7 @@ pub fn read_parts(file: &Path, root: Option<&Path>, issues: &mut Vec<LoadIssue>)
         }
     };
     let top = doc.root_element();
-    let mut c = Ctx { file, doc: &doc, lines: &main.line_starts, issues };
+    let mut c = Ctx { file, lines: &main.line_starts, issues };
     if top.tag_name().name() != "fdm_config" {
         c.err(top, format!("the root element must be <fdm_config>, found <{}>", top.tag_name().name()));
         return parts;
@@ -161,7 +161,7 @@ fn with_file(path: &Path, parts: &mut Parts, issues: &mut Vec<LoadIssue>, f: imp
         }
     };
     parts.files.push(path.to_path_buf());
-    let mut c = Ctx { file: path, doc: &doc, lines: &file.line_starts, issues };
+    let mut c = Ctx { file: path, lines: &file.line_starts, issues };
     f(&mut c, doc.root_element(), parts);
 }
 

@@ -35,10 +35,9 @@ impl XmlFile {
     }
 }
 
-/// Context for reading one file: its path, document, and the issues found so far.
-pub struct Ctx<'a, 'input> {
+/// Context for reading one file: its path, its line starts, and the issues found so far.
+pub struct Ctx<'a> {
     pub file: &'a Path,
-    pub doc: &'a roxmltree::Document<'input>,
     /// Line starts of the file (see [`XmlFile::line_starts`]).
     pub lines: &'a [usize],
     pub issues: &'a mut Vec<LoadIssue>,
@@ -59,7 +58,7 @@ impl Loc {
     }
 }
 
-impl Ctx<'_, '_> {
+impl Ctx<'_> {
     /// The 1-based line of a node.
     pub fn line(&self, n: roxmltree::Node) -> u32 {
         let at = n.range().start;

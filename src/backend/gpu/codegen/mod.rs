@@ -15,8 +15,8 @@ mod ops;
 mod prelude;
 mod task;
 
-pub use literals::lit;
-pub use prelude::{atmosphere_tables, physics_constants};
+#[cfg(test)]
+pub use prelude::physics_constants;
 pub use task::TaskSpec;
 
 use crate::error::Error;

@@ -8,8 +8,8 @@
 //! aerosurface scale, quantise, ops_limits.wgsl), `filters` (the stateful components,
 //! ops_filters.wgsl), `navigation` (bearing, distance, included angle, ops_navigation.wgsl)
 //! and `select` (switch, interpolate1d, channel gates, ops_select.wgsl); `columns` holds
-//! the column helpers and `writes` which slots each op writes. The public helpers are
-//! re-exported here.
+//! the column helpers and `writes` which slots each op writes. The helpers the rest of
+//! the crate uses are re-exported here.
 
 mod columns;
 mod context;
@@ -22,10 +22,9 @@ mod tables;
 mod writes;
 
 pub use context::{OpCtx, MAX_W};
-pub use filters::kinematic_step;
-pub use navigation::{bearing, great_circle_distance, included_angle};
-pub use scalar::{bin, sign, un};
-pub use tables::{index_to_slot, locate, slot_to_index, table_value};
+pub use scalar::{bin, un};
+pub use tables::{index_to_slot, locate, table_value};
+
 pub use writes::for_each_write;
 
 use crate::fdm::ir::{BinFn, Op, Random, Slot, UnFn};

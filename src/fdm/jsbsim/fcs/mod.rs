@@ -11,6 +11,4 @@ mod types;
 mod values;
 
 pub use channels::parse_block;
-pub use components::parse_component;
 pub use types::*;
-pub use values::{output_name, param_text};

@@ -2,20 +2,16 @@
 //! its WGSL emission (src/backend/gpu/codegen/ + shaders/ops*.wgsl, tables.wgsl, rng.wgsl),
 //! 64 lanes, three executions (state carried), in normal and trim mode.
 
-#![cfg(feature = "gpu")]
-
-mod gpu_support;
-
-use ftma::backend::gpu::codegen::TaskSpec;
-use ftma::backend::gpu::GpuBatch;
-use ftma::fdm::cpu::ops::{self, OpCtx};
-use ftma::fdm::cpu::Mode;
-use ftma::fdm::ir::{
+use crate::backend::gpu::codegen::TaskSpec;
+use crate::backend::gpu::GpuBatch;
+use crate::fdm::cpu::ops::{self, OpCtx};
+use crate::fdm::cpu::Mode;
+use crate::fdm::ir::{
     Actuator, AeroScale, BinFn, Delay, IntegrationRule, Interpolate1d, Kinematic, Lag, LeadLag, Located, Model, Op, Pid, Quantize, Random,
     SecondOrder, Sensor, SensorNoise, SlotInfo, Table, UnFn, Washout, Waypoint,
 };
-use ftma::fdm::props::b;
-use ftma::rng::{Below, Pcg32, Span};
+use crate::fdm::props::b;
+use crate::rng::{Below, Pcg32, Span};
 use rand::Rng;
 use std::collections::BTreeMap;
 
@@ -46,7 +42,7 @@ impl Builder {
 
 fn toy() -> Model {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/toy/toy.xml");
-    ftma::fdm::jsbsim::load(p.to_str().unwrap(), None).expect("toy aircraft loads")
+    crate::fdm::jsbsim::load(p.to_str().unwrap(), None).expect("toy aircraft loads")
 }
 
 /// A model whose FCS is one or more ops of every kind, on fresh slots.
@@ -291,7 +287,7 @@ fn random_state(m: &Model, seed: u64) -> Vec<f32> {
 
 #[test]
 fn every_op_matches_its_cpu_twin() {
-    let Some(ctx) = gpu_support::context_or_skip("every_op_matches_its_cpu_twin") else { return };
+    let Some(ctx) = super::context_or_skip("every_op_matches_its_cpu_twin") else { return };
     let bl = op_model();
     let m = std::sync::Arc::new(bl.m.clone());
     let mut gpu = GpuBatch::new(ctx, m.clone(), W, TaskSpec::none()).unwrap();

@@ -3,17 +3,15 @@
 //! built-in slot, the physics constants and the history row offsets), and the workgroup size
 //! of every entry point. Also validates the whole generated module.
 
-#![cfg(feature = "gpu")]
-
-use ftma::backend::gpu::builtins::BUILTINS;
-use ftma::backend::gpu::codegen::{self, TaskSpec};
-use ftma::backend::gpu::layout::{AgentParams, HistLayout, Params, RollState, NONE, WORKGROUP_SIZE};
+use crate::backend::gpu::builtins::BUILTINS;
+use crate::backend::gpu::codegen::{self, TaskSpec};
+use crate::backend::gpu::layout::{AgentParams, HistLayout, Params, RollState, NONE, WORKGROUP_SIZE};
 use std::mem::{offset_of, size_of};
 use wgpu::naga;
 
-fn toy() -> ftma::fdm::ir::Model {
+fn toy() -> crate::fdm::ir::Model {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/toy/toy.xml");
-    ftma::fdm::jsbsim::load(p.to_str().unwrap(), None).expect("toy aircraft loads")
+    crate::fdm::jsbsim::load(p.to_str().unwrap(), None).expect("toy aircraft loads")
 }
 
 fn module() -> (naga::Module, naga::proc::Layouter) {
