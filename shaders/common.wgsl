@@ -1,6 +1,6 @@
 // common.wgsl: the buffers every kernel sees, the lane's slot accessors (twin of
 // src/fdm/cpu/lane.rs) and small math helpers shared by the fixed kernels.
-// Struct layouts are Rust's (src/backend/gpu/layout.rs); tests/gpu_layout.rs checks them.
+// Struct layouts are Rust's (src/backend/gpu/layout.rs); src/backend/gpu/tests/layout.rs checks them.
 
 const WORKGROUP_SIZE: u32 = 64u;
 // A slot index meaning "none" (an optional slot that is absent).

@@ -1,5 +1,5 @@
 // eom.wgsl: equations of motion (FGPropagate, FGAccelerations), twin of src/fdm/eom.rs.
-// A DCM is three rows (Dcm.r0..r2), as Rust's [[f32; 3]; 3].
+// A DCM is three rows (Dcm.r0..r2), as Rust's glam `Mat3` built from its rows (`dcm_n2b`).
 
 struct Dcm {
     r0: vec3<f32>,

@@ -8,7 +8,7 @@ fn structural_to_body(r: vec3<f32>, cg: vec3<f32>) -> vec3<f32> {
 }
 
 // Inertia entries of a point mass, kept as diagonal (xx, yy, zz) and off-diagonal
-// (xy, xz, yz) parts of Rust's [f32; 6].
+// (xy, xz, yz) parts, as Rust's `Inertia6` (two glam `Vec3`).
 struct Inertia6 {
     d: vec3<f32>,
     o: vec3<f32>,

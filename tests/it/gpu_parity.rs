@@ -1,6 +1,7 @@
-//! CPU/GPU parity on lavapipe: every IR op on seeded random inputs, the fixed kernels
-//! (random perturbations of trimmed states through one frame), one frame of each aircraft
-//! the CPU executor matches to JSBSim, and `ftma fly --backend gpu` against `--backend cpu`.
+//! CPU/GPU parity on lavapipe: the fixed kernels (random perturbations of trimmed states
+//! through one frame), one frame of each aircraft the CPU executor matches to JSBSim, and
+//! `ftma fly --backend gpu` against `--backend cpu`. (Every IR op on seeded random inputs is
+//! checked inside the crate, `backend/gpu/tests/ops.rs`.)
 
 #![cfg(feature = "gpu")]
 

@@ -1,5 +1,5 @@
 //! Every struct the GPU reads or writes, owned by Rust: `#[repr(C)]` Pod structs of f32 and
-//! u32 fields only, mirrored by the structs of `shaders/common.wgsl` (tests/gpu_layout.rs
+//! u32 fields only, mirrored by the structs of `shaders/common.wgsl` (backend/gpu/tests/layout.rs
 //! checks sizes and field offsets with naga), and the history row layout.
 
 use bytemuck::{Pod, Zeroable};

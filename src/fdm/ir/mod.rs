@@ -8,7 +8,7 @@
 //! motion, turbine, mass balance, force assembly) reads the parameter structs of
 //! [`aircraft`].
 //!
-//! This file holds the slots, tables and [`Model`]; [`ops`] the [`Op`] enum and its
+//! This file holds the tables and [`Model`] (the slot type is `slot`); [`ops`] the [`Op`] enum and its
 //! stateless op structs; [`filters`] the stateful components. Everything is re-exported
 //! here, so `crate::fdm::ir::{Op, Pid, Model, ...}` is the one path to use.
 
