@@ -1,8 +1,8 @@
 //! The IR op interpreter: each op runs over every lane of a chunk (structure of arrays:
 //! slot `s` of lane `i` is `x[s * w + i]`), so dispatch is paid once per chunk.
 //!
-//! This file is the dispatcher ([`run`], [`OpCtx`], [`MAX_W`]), the lane counters and the
-//! random op; twin of shaders/ops.wgsl. The ops themselves are grouped as their WGSL twins
+//! This file is the dispatcher ([`run`]) and the random op (`context` holds [`OpCtx`],
+//! [`MAX_W`] and the lane counters); twin of shaders/ops.wgsl. The ops themselves are grouped as their WGSL twins
 //! are (each file names its twin): `scalar` (`Un`/`Bin` semantics, ops_scalar.wgsl),
 //! `tables` (breakpoint search and look-ups, tables.wgsl), `limits` (clip, deadband,
 //! aerosurface scale, quantise, ops_limits.wgsl), `filters` (the stateful components,
