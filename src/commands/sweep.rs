@@ -117,7 +117,7 @@ fn backend_of(plan: &Plan, flag: Option<BackendChoice>) -> Result<BackendChoice,
         _ => Err(Error::Config(format!(
             "{}: members name different backends ({}); one sweep process runs on one: pass --backend",
             plan.spec_path.display(),
-            named.iter().map(|b| format!("{b:?}").to_lowercase()).collect::<Vec<_>>().join(", ")
+            named.iter().map(|b| b.name()).collect::<Vec<_>>().join(", ")
         ))),
     }
 }

@@ -12,17 +12,11 @@ use crate::train::{meta, out_dir, Agent, Reporting, Setup};
 /// Resolves the config of `ftma train`: defaults < file (or the embedded default) <
 /// --params-json < --set < --backend.
 pub fn resolve(a: &TrainArgs) -> Result<TrainConfig, Error> {
-    let last: Vec<String> = a.backend.iter().map(|b| format!("backend=\"{}\"", choice_name(*b))).collect();
-    layers_of(&a.layers).resolve(&last)
-}
-
-/// The config file's name for a backend choice.
-fn choice_name(b: BackendChoice) -> &'static str {
-    match b {
-        BackendChoice::Auto => "auto",
-        BackendChoice::Cpu => "cpu",
-        BackendChoice::Gpu => "gpu",
+    let mut cfg = layers_of(&a.layers).resolve(&[])?;
+    if let Some(b) = a.backend {
+        cfg.backend = b;
     }
+    Ok(cfg)
 }
 
 /// Runs `ftma train` on the backend the config (or `--backend`) names.

@@ -46,6 +46,17 @@ pub enum BackendChoice {
     Gpu,
 }
 
+impl BackendChoice {
+    /// The value's name in a config file and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            BackendChoice::Auto => "auto",
+            BackendChoice::Cpu => "cpu",
+            BackendChoice::Gpu => "gpu",
+        }
+    }
+}
+
 impl Default for TrainConfig {
     fn default() -> Self {
         TrainConfig {
