@@ -63,7 +63,7 @@ pub fn read_parts(file: &Path, root: Option<&Path>, issues: &mut Vec<LoadIssue>)
     let doc = match main.parse() {
         Ok(d) => d,
         Err(e) => {
-            issues.push(e);
+            issues.extend(e);
             return parts;
         }
     };
@@ -156,7 +156,7 @@ fn with_file(path: &Path, parts: &mut Parts, issues: &mut Vec<LoadIssue>, f: imp
     let doc = match file.parse() {
         Ok(d) => d,
         Err(e) => {
-            issues.push(e);
+            issues.extend(e);
             return;
         }
     };

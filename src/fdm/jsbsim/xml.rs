@@ -1,7 +1,24 @@
 //! XML reading helpers: elements with file and line, numbers with units, issue collection.
+//!
+//! An aircraft file is hostile input: [`XmlFile::read`] reads at most [`MAX_FILE_BYTES`] of a
+//! regular file, and [`XmlFile::parse`] accepts a DTD only when it declares plain-text
+//! internal entities (as JSBSim's own systems files do) whose references add at most
+//! [`MAX_ENTITY_EXPANSION`] bytes, refuses elements nested deeper than [`MAX_DEPTH`] (the
+//! parsers walk functions, tables and tests recursively) and numbers that are finite in f64
+//! but not in f32 (the model's slots are f32).
 
 use crate::error::LoadIssue;
+use std::io::Read;
 use std::path::{Path, PathBuf};
+
+/// The most bytes read from one aircraft, engine or system file (64 MiB).
+pub const MAX_FILE_BYTES: u64 = 64 << 20;
+
+/// The deepest element nesting accepted in a file (the root element is depth 1).
+pub const MAX_DEPTH: u32 = 256;
+
+/// The most bytes that references to a file's internal entities may expand to (1 MiB).
+pub const MAX_ENTITY_EXPANSION: usize = 1 << 20;
 
 /// A parsed XML file kept alive with its text.
 pub struct XmlFile {
@@ -12,27 +29,227 @@ pub struct XmlFile {
 }
 
 impl XmlFile {
-    /// Reads a file; the error names the path.
+    /// Reads a file (a regular file of at most [`MAX_FILE_BYTES`]); the error names the path.
     pub fn read(path: &Path) -> Result<Self, LoadIssue> {
-        match std::fs::read_to_string(path) {
-            Ok(text) => {
-                let line_starts = std::iter::once(0).chain(text.match_indices('\n').map(|(i, _)| i + 1)).collect();
-                Ok(XmlFile { path: path.to_path_buf(), text, line_starts })
+        let issue = |message: String| LoadIssue { file: path.to_path_buf(), line: 0, element: String::new(), message };
+        let text = read_bounded(path).map_err(|e| issue(format!("cannot read file: {e}")))?;
+        let Some(text) = text else {
+            return Err(issue(format!("the file is larger than the {} MiB limit", MAX_FILE_BYTES >> 20)));
+        };
+        let line_starts = std::iter::once(0).chain(text.match_indices('\n').map(|(i, _)| i + 1)).collect();
+        Ok(XmlFile { path: path.to_path_buf(), text, line_starts })
+    }
+
+    /// Parses the text; a syntax error is an issue with its line, and so is a refused DTD,
+    /// nesting deeper than [`MAX_DEPTH`] and every number beyond f32's range.
+    pub fn parse(&self) -> Result<roxmltree::Document<'_>, Vec<LoadIssue>> {
+        let plain = roxmltree::ParsingOptions { allow_dtd: false, ..Default::default() };
+        let doc = match roxmltree::Document::parse_with_options(&self.text, plain) {
+            Err(roxmltree::Error::DtdDetected) => {
+                check_dtd(&self.text).map_err(|(at, message)| vec![self.issue_at(at, "", message)])?;
+                let opts = roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() };
+                roxmltree::Document::parse_with_options(&self.text, opts)
             }
-            Err(e) => {
-                Err(LoadIssue { file: path.to_path_buf(), line: 0, element: String::new(), message: format!("cannot read file: {e}") })
-            }
+            other => other,
+        };
+        let doc = doc.map_err(|e| {
+            let pos = e.pos();
+            vec![LoadIssue { file: self.path.clone(), line: pos.row, element: String::new(), message: format!("malformed XML: {e}") }]
+        })?;
+        let issues = self.check_tree(&doc);
+        if issues.is_empty() {
+            Ok(doc)
+        } else {
+            Err(issues)
         }
     }
 
-    /// Parses the text; a syntax error is an issue with its line.
-    pub fn parse(&self) -> Result<roxmltree::Document<'_>, LoadIssue> {
-        let opts = roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() };
-        roxmltree::Document::parse_with_options(&self.text, opts).map_err(|e| {
-            let pos = e.pos();
-            LoadIssue { file: self.path.clone(), line: pos.row, element: String::new(), message: format!("malformed XML: {e}") }
-        })
+    /// The 1-based line of a byte offset.
+    fn line_of(&self, at: usize) -> u32 {
+        self.line_starts.partition_point(|&s| s <= at) as u32
     }
+
+    fn issue_at(&self, at: usize, element: &str, message: String) -> LoadIssue {
+        LoadIssue { file: self.path.clone(), line: self.line_of(at), element: element.to_string(), message }
+    }
+
+    /// Nesting depth and numbers beyond f32, in one pass in document order (no recursion).
+    fn check_tree(&self, doc: &roxmltree::Document) -> Vec<LoadIssue> {
+        let mut issues = Vec::new();
+        // Per node: depth, and whether it lies in prose (description, documentation).
+        let mut info: Vec<(u32, bool)> = Vec::new();
+        for n in doc.descendants() {
+            let id = n.id().get_usize();
+            if info.len() <= id {
+                info.resize(id + 1, (0, false));
+            }
+            let (pd, pskip) = n.parent().map_or((0, false), |p| info[p.id().get_usize()]);
+            let prose = n.is_element() && matches!(n.tag_name().name(), "description" | "documentation" | "fileheader");
+            let depth = if n.is_element() { pd + 1 } else { pd };
+            info[id] = (depth, pskip || prose);
+            if depth > MAX_DEPTH {
+                let tag = n.tag_name().name();
+                issues.push(self.issue_at(n.range().start, tag, format!("nested deeper than {MAX_DEPTH} elements (the limit)")));
+                return issues;
+            }
+            if pskip || prose {
+                continue;
+            }
+            if n.is_text() {
+                let Some(el) = n.parent() else { continue };
+                for tok in n.text().unwrap_or("").split_whitespace() {
+                    if beyond_f32(tok) {
+                        issues.push(self.issue_at(el.range().start, el.tag_name().name(), f32_message(tok)));
+                    }
+                }
+            } else if n.is_element() {
+                for a in n.attributes() {
+                    if beyond_f32(a.value().trim()) {
+                        let message = format!("attribute {}: {}", a.name(), f32_message(a.value().trim()));
+                        issues.push(self.issue_at(n.range().start, n.tag_name().name(), message));
+                    }
+                }
+            }
+        }
+        issues
+    }
+}
+
+/// Reads at most [`MAX_FILE_BYTES`] of a regular file as UTF-8; None when it is longer.
+fn read_bounded(path: &Path) -> std::io::Result<Option<String>> {
+    let file = std::fs::File::open(path)?;
+    if !file.metadata()?.is_file() {
+        return Err(std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file"));
+    }
+    let mut text = String::new();
+    file.take(MAX_FILE_BYTES + 1).read_to_string(&mut text)?;
+    Ok((text.len() as u64 <= MAX_FILE_BYTES).then_some(text))
+}
+
+/// Whether a token is a number finite in f64 that f32 cannot hold.
+fn beyond_f32(tok: &str) -> bool {
+    tok.parse::<f64>().is_ok_and(|v| v.is_finite() && !(v as f32).is_finite())
+}
+
+fn f32_message(tok: &str) -> String {
+    format!("'{tok}' is beyond f32's range (±{:e}): the model computes in f32", f32::MAX)
+}
+
+/// Checks a document's DTD (roxmltree found one in the prolog): accepted are comments and
+/// internal general entities with plain-text values (no references, no markup), whose
+/// references in the rest of the text add at most [`MAX_ENTITY_EXPANSION`] bytes. The error
+/// is the byte offset of the offending declaration and what is wrong.
+fn check_dtd(text: &str) -> Result<(), (usize, String)> {
+    let b = text.as_bytes();
+    let ws = |i: &mut usize| {
+        while *i < b.len() && b[*i].is_ascii_whitespace() {
+            *i += 1;
+        }
+    };
+    let skip_past = |i: usize, end: &str| text[i..].find(end).map(|k| i + k + end.len());
+    let name_end = |mut i: usize| {
+        while i < b.len() && !b[i].is_ascii_whitespace() && !b"[]>\"'%".contains(&b[i]) {
+            i += 1;
+        }
+        i
+    };
+    let unsupported = |at: usize| (at, "unsupported DTD: only <!ENTITY name \"text\"> declarations and comments are accepted".to_string());
+    // The prolog: a byte-order mark, the XML declaration, comments and PIs, then the DOCTYPE.
+    let mut i = if text.starts_with('\u{feff}') { 3 } else { 0 };
+    loop {
+        ws(&mut i);
+        if text[i..].starts_with("<!DOCTYPE") {
+            break;
+        } else if text[i..].starts_with("<!--") {
+            i = skip_past(i, "-->").ok_or_else(|| unsupported(i))?;
+        } else if text[i..].starts_with("<?") {
+            i = skip_past(i, "?>").ok_or_else(|| unsupported(i))?;
+        } else {
+            return Err(unsupported(i));
+        }
+    }
+    let doctype = i;
+    i += "<!DOCTYPE".len();
+    ws(&mut i);
+    i = name_end(i);
+    ws(&mut i);
+    if text[i..].starts_with("SYSTEM") || text[i..].starts_with("PUBLIC") {
+        return Err((doctype, "an external DTD (SYSTEM or PUBLIC) is not accepted".into()));
+    }
+    let mut entities: std::collections::HashMap<&str, usize> = Default::default();
+    match b.get(i) {
+        Some(b'>') => i += 1,
+        Some(b'[') => {
+            i += 1;
+            loop {
+                ws(&mut i);
+                let at = i;
+                if text[i..].starts_with("]") {
+                    i += 1;
+                    ws(&mut i);
+                    if b.get(i) != Some(&b'>') {
+                        return Err(unsupported(at));
+                    }
+                    i += 1;
+                    break;
+                } else if text[i..].starts_with("<!--") {
+                    i = skip_past(i, "-->").ok_or_else(|| unsupported(at))?;
+                } else if text[i..].starts_with("<!ENTITY") {
+                    i += "<!ENTITY".len();
+                    ws(&mut i);
+                    if b.get(i) == Some(&b'%') {
+                        return Err((at, "parameter entities (<!ENTITY % ...>) are not accepted".into()));
+                    }
+                    let start = i;
+                    i = name_end(i);
+                    let name = &text[start..i];
+                    ws(&mut i);
+                    let Some(&q) = b.get(i).filter(|q| **q == b'"' || **q == b'\'') else {
+                        return Err((at, format!("external entity '{name}' is not accepted (only plain-text internal entities)")));
+                    };
+                    let value_start = i + 1;
+                    let Some(len) = b[value_start..].iter().position(|c| *c == q) else {
+                        return Err(unsupported(at));
+                    };
+                    let value = &text[value_start..value_start + len];
+                    if value.contains(['&', '%']) {
+                        return Err((at, format!("entity '{name}' refers to another entity (only plain-text entities are accepted)")));
+                    }
+                    if value.contains('<') {
+                        return Err((at, format!("entity '{name}' holds markup (only plain-text entities are accepted)")));
+                    }
+                    let e = entities.entry(name).or_default();
+                    *e = (*e).max(len);
+                    i = value_start + len + 1;
+                    ws(&mut i);
+                    if b.get(i) != Some(&b'>') {
+                        return Err(unsupported(at));
+                    }
+                    i += 1;
+                } else {
+                    return Err(unsupported(at));
+                }
+            }
+        }
+        _ => return Err(unsupported(doctype)),
+    }
+    // Every reference `&name;` to a declared entity after the DTD (counting those in
+    // comments too, an overestimate).
+    let mut total = 0usize;
+    let rest = &text[i..];
+    for (k, _) in rest.match_indices('&') {
+        let after = &rest.as_bytes()[k + 1..];
+        // A name is short: look no further than 256 bytes for its ';'.
+        if let Some(end) = after.iter().take(256).position(|c| *c == b';') {
+            if let Some(len) = std::str::from_utf8(&after[..end]).ok().and_then(|name| entities.get(name)) {
+                total = total.saturating_add(*len);
+            }
+        }
+    }
+    if total > MAX_ENTITY_EXPANSION {
+        return Err((doctype, format!("entities would expand to {total} bytes, over the {MAX_ENTITY_EXPANSION}-byte limit")));
+    }
+    Ok(())
 }
 
 /// Context for reading one file: its path, its line starts, and the issues found so far.
@@ -181,6 +398,10 @@ pub fn number_in(c: &mut Ctx, n: roxmltree::Node, default_unit: &str, target: &s
     };
     let unit = n.attribute("unit").unwrap_or(default_unit);
     match unit_factor(unit, target) {
+        Some(k) if !((v * k) as f32).is_finite() => {
+            c.err(n, format!("'{t}' {unit} is {:e} {target}, beyond f32's range (±{:e})", v * k, f32::MAX));
+            None
+        }
         Some(k) => Some(v * k),
         None => {
             c.err(n, format!("unit '{unit}' cannot be converted to {target}"));
@@ -203,6 +424,9 @@ pub fn triple(c: &mut Ctx, n: roxmltree::Node, tags: [&str; 3], default_unit: &s
         if let Some(ch) = child(n, tag) {
             let t = text(ch);
             match (parse_number(&t), unit_factor(&unit, target)) {
+                (Some(v), Some(k)) if !((v * k) as f32).is_finite() => {
+                    c.err(ch, format!("'{t}' {unit} is {:e} {target}, beyond f32's range (±{:e})", v * k, f32::MAX))
+                }
                 (Some(v), Some(k)) => out[i] = v * k,
                 (None, _) => c.err(ch, format!("expected a number, found '{t}'")),
                 (_, None) => c.err(n, format!("unit '{unit}' cannot be converted to {target}")),
