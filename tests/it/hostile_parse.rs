@@ -126,6 +126,39 @@ fn nesting_within_the_limit_still_loads() {
 }
 
 #[test]
+fn a_file_reference_outside_the_aircraft_is_refused_by_name() {
+    for (name, target) in [("shadow", "/etc/shadow"), ("hostname", "/etc/hostname"), ("zero", "/dev/zero")] {
+        let file = toy_copy(&format!("abs-{name}"), |t| {
+            t.replace("<aerodynamics>", &format!("<aerodynamics file=\"{target}\"/>\n <aerodynamics>"))
+        });
+        let err = check_refused(&file, &["toy.xml:", &format!("'{target}'"), "outside the aircraft's directory"]);
+        assert!(!err.contains("malformed XML") && !err.contains("cannot read"), "{target} was read:\n{err}");
+    }
+}
+
+#[test]
+fn a_dot_dot_reference_that_leaves_the_tree_is_refused() {
+    // A valid system file beside (not inside) the aircraft's directory.
+    let file = toy_copy("dotdot", |t| t.replace("<system file=\"toyfcs\"/>", "<system file=\"toyfcs\"/>\n <system file=\"../outside\"/>"));
+    let top = file.parent().unwrap().parent().unwrap();
+    std::fs::write(top.join("outside.xml"), "<system name=\"outside\"> <property>test/outside</property> </system>\n").unwrap();
+    check_refused(&file, &["toy.xml:", "'../outside'", "outside the aircraft's directory"]);
+    // Inside the tree, `..` is fine: Systems/../Systems/toyfcs is the toy's own file.
+    let file = toy_copy("dotdot-in", |t| t.replace("<system file=\"toyfcs\"/>", "<system file=\"../Systems/toyfcs\"/>"));
+    let (code, err) = check(&file);
+    assert_eq!(code, 0, "{err}");
+}
+
+#[cfg(unix)]
+#[test]
+fn a_symlink_out_of_the_tree_is_refused() {
+    let file = toy_copy("symlink", |t| t.replace("<system file=\"toyfcs\"/>", "<system file=\"toyfcs\"/>\n <system file=\"zero\"/>"));
+    std::os::unix::fs::symlink("/dev/zero", file.parent().unwrap().join("Systems/zero.xml")).unwrap();
+    let err = check_refused(&file, &["toy.xml:", "'zero'", "outside the aircraft's directory"]);
+    assert!(!err.contains("malformed XML"), "{err}");
+}
+
+#[test]
 fn an_oversized_file_is_refused_with_the_limit() {
     let file = toy_copy("big", |t| t.replace("<system file=\"toyfcs\"/>", "<system file=\"toyfcs\"/>\n <system file=\"big\"/>"));
     // Sparse: 65 MiB of zero bytes that take no disk.

@@ -4,6 +4,11 @@
 //! and every engine, thruster and system file it names, parses each section into plain
 //! structs (`aircraft`, `fcs`, `function`), and lowers them into a [`Model`] (`lower`).
 //! Every problem found in any file is collected, so one error lists them all.
+//!
+//! A file reference (`file="..."` of mass balance, engines, thrusters, systems and
+//! aerodynamics) must resolve, after canonicalising (symbolic links and `..` followed),
+//! inside the aircraft's directory tree or the JSBSim root (`Confine`); anything else is
+//! refused by name before it is opened.
 
 pub(crate) mod aircraft;
 pub(crate) mod fcs;
@@ -67,6 +72,7 @@ pub fn read_parts(file: &Path, root: Option<&Path>, issues: &mut Vec<LoadIssue>)
             return parts;
         }
     };
+    let confine = Confine::new(&dir, root);
     let top = doc.root_element();
     let mut c = Ctx { file, lines: &main.line_starts, issues };
     if top.tag_name().name() != "fdm_config" {
@@ -104,7 +110,9 @@ pub fn read_parts(file: &Path, root: Option<&Path>, issues: &mut Vec<LoadIssue>)
     }
     for e in find("mass_balance") {
         if let Some(f) = e.attribute("file") {
-            with_file(&dir.join(f), &mut parts, c.issues, |c, n, p| p.mass = aircraft::parse_mass(c, n));
+            if let Some(path) = confine.check(&mut c, e, f, dir.join(f)) {
+                with_file(&path, &mut parts, c.issues, |c, n, p| p.mass = aircraft::parse_mass(c, n));
+            }
         } else {
             parts.mass = aircraft::parse_mass(&mut c, e);
         }
@@ -122,16 +130,18 @@ pub fn read_parts(file: &Path, root: Option<&Path>, issues: &mut Vec<LoadIssue>)
         parts.declared.extend(decl);
     }
     for e in find("propulsion") {
-        read_propulsion(&mut c, e, &dir, root, &mut parts);
+        read_propulsion(&mut c, e, &dir, root, &confine, &mut parts);
     }
     for tag in ["system", "autopilot", "flight_control"] {
         for e in find(tag) {
-            read_system(&mut c, e, &dir, root, &mut parts);
+            read_system(&mut c, e, &dir, root, &confine, &mut parts);
         }
     }
     for e in find("aerodynamics") {
         if let Some(f) = e.attribute("file") {
-            with_file(&dir.join(f), &mut parts, c.issues, |c, n, p| p.aero = aircraft::parse_aero(c, n));
+            if let Some(path) = confine.check(&mut c, e, f, dir.join(f)) {
+                with_file(&path, &mut parts, c.issues, |c, n, p| p.aero = aircraft::parse_aero(c, n));
+            }
         } else {
             parts.aero = aircraft::parse_aero(&mut c, e);
         }
@@ -165,13 +175,49 @@ fn with_file(path: &Path, parts: &mut Parts, issues: &mut Vec<LoadIssue>, f: imp
     f(&mut c, doc.root_element(), parts);
 }
 
-/// Finds `name`.xml in the first directory that has it.
+/// Finds `name`.xml in the first directory that has it (a file or anything else there, which
+/// [`Confine::check`] and [`XmlFile::read`] then judge).
 fn find_file(name: &str, dirs: &[PathBuf]) -> Option<PathBuf> {
     let file = if name.ends_with(".xml") { name.to_string() } else { format!("{name}.xml") };
-    dirs.iter().map(|d| d.join(&file)).find(|p| p.is_file())
+    dirs.iter().map(|d| d.join(&file)).find(|p| p.exists())
 }
 
-fn read_system(c: &mut Ctx, e: roxmltree::Node, dir: &Path, root: Option<&Path>, parts: &mut Parts) {
+/// Where referenced files may lie: the aircraft's directory tree and the JSBSim root, both
+/// canonical.
+struct Confine {
+    dir: Option<PathBuf>,
+    root: Option<PathBuf>,
+}
+
+impl Confine {
+    /// The aircraft's directory `dir` (its main file's) and the JSBSim root, if any.
+    fn new(dir: &Path, root: Option<&Path>) -> Self {
+        let dir = if dir.as_os_str().is_empty() { Path::new(".") } else { dir };
+        Confine { dir: std::fs::canonicalize(dir).ok(), root: root.and_then(|r| std::fs::canonicalize(r).ok()) }
+    }
+
+    /// `path` (the file `reference` names, as found) when it lies inside, else None with an
+    /// issue at element `e` naming the reference.
+    fn check(&self, c: &mut Ctx, e: roxmltree::Node, reference: &str, path: PathBuf) -> Option<PathBuf> {
+        let Ok(real) = std::fs::canonicalize(&path) else {
+            // Nothing there (or a dangling link): reading it reports it missing.
+            return Some(path);
+        };
+        if self.dir.iter().chain(&self.root).any(|r| real.starts_with(r)) {
+            return Some(path);
+        }
+        let inside = match (&self.dir, &self.root) {
+            (Some(d), Some(r)) => format!("the aircraft's directory {} and the JSBSim root {}", d.display(), r.display()),
+            (Some(d), None) => format!("the aircraft's directory {} (no JSBSim root)", d.display()),
+            (None, Some(r)) => format!("the aircraft's directory and the JSBSim root {}", r.display()),
+            (None, None) => "the aircraft's directory".to_string(),
+        };
+        c.err(e, format!("file reference '{reference}' resolves to {}, outside {inside}: refused", real.display()));
+        None
+    }
+}
+
+fn read_system(c: &mut Ctx, e: roxmltree::Node, dir: &Path, root: Option<&Path>, confine: &Confine, parts: &mut Parts) {
     let Some(f) = e.attribute("file") else {
         let block = fcs::parse_block(c, e);
         parts.blocks.push(block);
@@ -187,6 +233,7 @@ fn read_system(c: &mut Ctx, e: roxmltree::Node, dir: &Path, root: Option<&Path>,
         c.err(e, format!("system file '{f}' not found in {}", show_dirs(&dirs)));
         return;
     };
+    let Some(path) = confine.check(c, e, f, path) else { return };
     let mut block = fcs::Block::default();
     with_file(&path, parts, c.issues, |c, n, _| block = fcs::parse_block(c, n));
     block.declared.splice(0..0, site.declared);
@@ -197,14 +244,14 @@ fn show_dirs(dirs: &[PathBuf]) -> String {
     dirs.iter().map(|d| d.display().to_string()).collect::<Vec<_>>().join(", ")
 }
 
-fn read_propulsion(c: &mut Ctx, e: roxmltree::Node, dir: &Path, root: Option<&Path>, parts: &mut Parts) {
+fn read_propulsion(c: &mut Ctx, e: roxmltree::Node, dir: &Path, root: Option<&Path>, confine: &Confine, parts: &mut Parts) {
     let mut engine_dirs = vec![dir.join("Engines"), dir.join("engine"), dir.join("Engine")];
     if let Some(r) = root {
         engine_dirs.push(r.join("engine"));
     }
     for ch in xml::elements(e) {
         match ch.tag_name().name() {
-            "engine" => read_engine(c, ch, &engine_dirs, parts),
+            "engine" => read_engine(c, ch, &engine_dirs, confine, parts),
             "tank" => parts.tanks.push(aircraft::parse_tank(c, ch)),
             "property" => parts.declared.push(fcs::Declared {
                 name: crate::fdm::props::canonical(&xml::text(ch)),
@@ -217,7 +264,7 @@ fn read_propulsion(c: &mut Ctx, e: roxmltree::Node, dir: &Path, root: Option<&Pa
     }
 }
 
-fn read_engine(c: &mut Ctx, e: roxmltree::Node, dirs: &[PathBuf], parts: &mut Parts) {
+fn read_engine(c: &mut Ctx, e: roxmltree::Node, dirs: &[PathBuf], confine: &Confine, parts: &mut Parts) {
     let index = parts.engines.len();
     let Some(f) = e.attribute("file") else {
         c.err(e, "engine without a file attribute");
@@ -227,6 +274,7 @@ fn read_engine(c: &mut Ctx, e: roxmltree::Node, dirs: &[PathBuf], parts: &mut Pa
         c.err(e, format!("engine file '{f}' not found in {}", show_dirs(dirs)));
         return;
     };
+    let Some(path) = confine.check(c, e, f, path) else { return };
     let feeds: Vec<u32> = xml::children(e, "feed").filter_map(|fe| xml::parse_number(&xml::text(fe)).map(|v| v as u32)).collect();
     let Some(th) = xml::child(e, "thruster") else {
         c.err(e, "engine without a <thruster>");
@@ -238,6 +286,7 @@ fn read_engine(c: &mut Ctx, e: roxmltree::Node, dirs: &[PathBuf], parts: &mut Pa
     match th.attribute("file") {
         Some(tf) => match find_file(tf, dirs) {
             Some(tp) => {
+                let Some(tp) = confine.check(c, th, tf, tp) else { return };
                 let mut kind = String::new();
                 with_file(&tp, parts, c.issues, |_, n, _| kind = n.tag_name().name().to_string());
                 if !kind.is_empty() && kind != "direct" {
