@@ -169,6 +169,30 @@ fn an_oversized_file_is_refused_with_the_limit() {
 }
 
 #[test]
+fn a_negative_or_zero_empty_weight_is_refused() {
+    for w in ["-9000", "0"] {
+        let file = toy_copy(&format!("emptywt{w}"), |t| {
+            t.replace("<emptywt unit=\"LBS\"> 9000 </emptywt>", &format!("<emptywt unit=\"LBS\"> {w} </emptywt>"))
+        });
+        check_refused(&file, &["toy.xml:17: <emptywt>", &format!("empty weight {w} lbs"), "must be positive"]);
+    }
+}
+
+#[test]
+fn a_negative_inertia_is_refused() {
+    let file = toy_copy("ixx", |t| t.replace("<iyy unit=\"SLUG*FT2\"> 20000 </iyy>", "<iyy unit=\"SLUG*FT2\"> -20000 </iyy>"));
+    check_refused(&file, &["toy.xml:15: <iyy>", "-20000", "must not be negative"]);
+}
+
+#[test]
+fn tank_contents_beyond_capacity_or_negative_are_refused() {
+    let file = toy_copy("tankfull", |t| t.replace("<contents unit=\"LBS\"> 1000 </contents>", "<contents unit=\"LBS\"> 3000 </contents>"));
+    check_refused(&file, &["toy.xml:31: <tank>", "contents 3000 lbs", "capacity 2000 lbs"]);
+    let file = toy_copy("tankneg", |t| t.replace("<contents unit=\"LBS\"> 1000 </contents>", "<contents unit=\"LBS\"> -5 </contents>"));
+    check_refused(&file, &["toy.xml:31: <tank>", "contents -5 lbs", "must not be negative"]);
+}
+
+#[test]
 fn numbers_beyond_f32_are_refused() {
     let file = toy_copy("f32", |t| t.replace("<wingarea unit=\"FT2\"> 200 </wingarea>", "<wingarea unit=\"FT2\"> 1e39 </wingarea>"));
     check_refused(&file, &["toy.xml:6: <wingarea>", "'1e39'", "f32"]);

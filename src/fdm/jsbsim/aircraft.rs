@@ -140,10 +140,19 @@ pub fn parse_mass(c: &mut Ctx, n: roxmltree::Node) -> MassAst {
         let idx = ["ixx", "iyy", "izz", "ixy", "ixz", "iyz"].iter().position(|t| *t == tag);
         if let Some(i) = idx {
             m.inertia[i] = xml::number_in(c, e, "SLUG*FT2", "SLUG*FT2").unwrap_or(0.0);
+            if i < 3 && m.inertia[i] < 0.0 {
+                c.err(e, format!("{tag} {} slug*ft2 must not be negative (a moment of inertia)", m.inertia[i]));
+            }
             continue;
         }
         match tag {
-            "emptywt" => m.empty_weight = xml::number_in(c, e, "LBS", "LBS").unwrap_or(0.0),
+            "emptywt" => {
+                let w = xml::number_in(c, e, "LBS", "LBS");
+                if let Some(w) = w.filter(|w| *w <= 0.0) {
+                    c.err(e, format!("empty weight {w} lbs must be positive"));
+                }
+                m.empty_weight = w.unwrap_or(0.0);
+            }
             "location" => m.cg = xml::triple(c, e, ["x", "y", "z"], "IN", "IN"),
             "pointmass" => {
                 let weight = xml::child_number(c, e, "weight", "LBS", "LBS").unwrap_or(0.0);
@@ -249,6 +258,15 @@ pub fn parse_tank(c: &mut Ctx, e: roxmltree::Node) -> TankAst {
     let unusable = xml::child_number(c, e, "unusable", "LBS", "LBS").unwrap_or(0.0);
     let priority = xml::child(e, "priority").and_then(|p| xml::parse_number(&xml::text(p))).map(|p| p as u32).unwrap_or(1);
     let location = xml::child(e, "location").map(|l| xml::triple(c, l, ["x", "y", "z"], "IN", "IN")).unwrap_or([0.0; 3]);
+    // JSBSim refuses contents above the capacity (swapped, it guesses).
+    if capacity < 0.0 {
+        c.err(e, format!("capacity {capacity} lbs must not be negative"));
+    }
+    if contents < 0.0 {
+        c.err(e, format!("contents {contents} lbs must not be negative"));
+    } else if contents > capacity.max(0.0) {
+        c.err(e, format!("contents {contents} lbs exceed the capacity {capacity} lbs (swapped?)"));
+    }
     TankAst { location, capacity, contents: contents.min(capacity.max(contents)), unusable, priority }
 }
 
