@@ -42,15 +42,21 @@ pub struct Schedule {
 }
 
 impl Schedule {
-    /// Parses a controls CSV for `model`; errors name the file, line and column.
+    /// Parses a controls CSV for `model`; errors name the file, line and column. The file
+    /// must be UTF-8 (a leading byte-order mark is skipped); UTF-16 or other bytes are a CSV
+    /// error naming what was found.
     pub fn parse(model: &Model, path: &Path) -> Result<Self, Error> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        Self::parse_text(model, &text, &path.display().to_string())
+        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+        let file = path.display().to_string();
+        let text = utf8_text(&bytes).map_err(|message| Error::Csv { file: file.clone(), message })?;
+        Self::parse_text(model, text, &file)
     }
 
-    /// Parses controls CSV text (`file` names it in errors).
+    /// Parses controls CSV text (`file` names it in errors); a leading byte-order mark is
+    /// skipped.
     pub fn parse_text(model: &Model, text: &str, file: &str) -> Result<Self, Error> {
         let err = |message: String| Error::Csv { file: file.to_string(), message };
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
         let Some((_, header)) = lines.next() else {
             return Err(err("empty controls file (expected a header `t,<property>,...`)".into()));
@@ -73,6 +79,12 @@ impl Schedule {
             let num = |k: usize, c: &str| -> Result<f64, Error> {
                 let col = if k == 0 { "t" } else { &names[k - 1] };
                 match c.parse::<f64>() {
+                    // Values are written into f32 slots; t stays f64.
+                    Ok(v) if v.is_finite() && k > 0 && !(v as f32).is_finite() => Err(err(format!(
+                        "line {}, column `{col}`: `{c}` is beyond f32's range (±{:e}): the model computes in f32",
+                        ln + 1,
+                        f32::MAX
+                    ))),
                     Ok(v) if v.is_finite() => Ok(v),
                     _ => Err(err(format!("line {}, column `{col}`: `{c}` is not a finite number", ln + 1))),
                 }
@@ -131,4 +143,24 @@ impl Schedule {
             }
         }
     }
+}
+
+/// A controls file's bytes as UTF-8 text, or what they are instead, in words.
+fn utf8_text(bytes: &[u8]) -> Result<&str, String> {
+    let save = "save it as UTF-8 (Excel: CSV UTF-8)";
+    if bytes.starts_with(&[0xff, 0xfe, 0, 0]) || bytes.starts_with(&[0, 0, 0xfe, 0xff]) {
+        return Err(format!("the file is UTF-32 text (it starts with a UTF-32 byte-order mark): {save}"));
+    }
+    if bytes.starts_with(&[0xff, 0xfe]) {
+        return Err(format!("the file is UTF-16LE text (it starts with a UTF-16LE byte-order mark): {save}"));
+    }
+    if bytes.starts_with(&[0xfe, 0xff]) {
+        return Err(format!("the file is UTF-16BE text (it starts with a UTF-16BE byte-order mark): {save}"));
+    }
+    // ASCII text in UTF-16 without a byte-order mark has every other byte zero.
+    if let Some(at) = bytes.iter().position(|b| *b == 0) {
+        let order = if at % 2 == 1 { "UTF-16LE" } else { "UTF-16BE" };
+        return Err(format!("the file holds a zero byte at offset {at}: it looks like {order} text without a byte-order mark; {save}"));
+    }
+    std::str::from_utf8(bytes).map_err(|e| format!("the file is not UTF-8 text (invalid byte at offset {}): {save}", e.valid_up_to()))
 }

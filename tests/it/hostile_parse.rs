@@ -206,3 +206,57 @@ fn numbers_beyond_f32_are_refused() {
     std::fs::write(&sys, s).unwrap();
     check_refused(&file, &["toyfcs.xml:4: <property>", "'5e300'", "f32"]);
 }
+
+fn fly_with_controls(name: &str, controls: &[u8]) -> (i32, String) {
+    let file = toy_copy(name, |t| t);
+    let ctl = file.parent().unwrap().join("controls.csv");
+    std::fs::write(&ctl, controls).unwrap();
+    let out = file.parent().unwrap().join("out.csv");
+    run(&[
+        "fly",
+        "--aircraft",
+        file.to_str().unwrap(),
+        "--mach",
+        "0.5",
+        "--duration",
+        "1",
+        "--controls",
+        ctl.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ])
+}
+
+#[test]
+fn a_controls_file_with_a_byte_order_mark_is_read() {
+    let (code, err) = fly_with_controls("bom", "\u{feff}t,fcs/elevator-cmd-norm\n0,0\n0.5,0.1\n".as_bytes());
+    assert_eq!(code, 0, "{err}");
+}
+
+#[test]
+fn controls_values_beyond_f32_are_refused() {
+    let (code, err) = fly_with_controls("csvf32", b"t,fcs/elevator-cmd-norm\n0,0\n0.5,1e39\n");
+    assert_eq!(code, 6, "{err}");
+    assert!(err.contains("line 3, column `fcs/elevator-cmd-norm`: `1e39`"), "{err}");
+    assert!(err.contains("f32"), "{err}");
+}
+
+#[test]
+fn a_utf16_controls_file_is_a_csv_error_naming_the_encoding() {
+    let text = "t,fcs/elevator-cmd-norm\n0,0\n";
+    let mut le = vec![0xff, 0xfe];
+    le.extend(text.encode_utf16().flat_map(u16::to_le_bytes));
+    let (code, err) = fly_with_controls("utf16le", &le);
+    assert_eq!(code, 6, "{err}");
+    assert!(err.contains("UTF-16LE"), "{err}");
+    let mut be = vec![0xfe, 0xff];
+    be.extend(text.encode_utf16().flat_map(u16::to_be_bytes));
+    let (code, err) = fly_with_controls("utf16be", &be);
+    assert_eq!(code, 6, "{err}");
+    assert!(err.contains("UTF-16BE"), "{err}");
+    // Without a byte-order mark, the zero bytes give it away.
+    let bare: Vec<u8> = text.encode_utf16().flat_map(u16::to_le_bytes).collect();
+    let (code, err) = fly_with_controls("utf16bare", &bare);
+    assert_eq!(code, 6, "{err}");
+    assert!(err.contains("UTF-16"), "{err}");
+}
