@@ -87,6 +87,10 @@ pub enum Error {
     /// The GPU backend failed (device, shader, buffer, a dispatch stopped early).
     #[error("{0}")]
     Gpu(String),
+    /// A simulation diverged: its state became non-finite (NaN or infinite). What was
+    /// recorded up to then is kept (e.g. `ftma fly`'s CSV).
+    #[error("the simulation diverged: {0}")]
+    Diverged(String),
     /// A value could not be serialised (to JSON or TOML) for `what`.
     #[error("cannot serialise {what}: {message}")]
     Serialize {
@@ -112,6 +116,7 @@ impl Error {
             Error::Csv { .. } | Error::UnknownProperty(_) => 6,
             Error::Io { .. } | Error::Serialize { .. } => 1,
             Error::Gpu(_) | Error::NoAdapter(_) => 7,
+            Error::Diverged(_) => 8,
         }
     }
 

@@ -79,6 +79,7 @@ pub fn run(args: &FlyArgs, device: &DeviceArgs) -> Result<String, Error> {
         writeln!(out).map_err(io)?;
     }
     out.flush().map_err(io)?;
+    refuse_diverged(&flight, &args.out)?;
     super::json_line(&serde_json::json!({
         "frames": flight.frames,
         "rows": flight.rows.len(),
@@ -88,4 +89,20 @@ pub fn run(args: &FlyArgs, device: &DeviceArgs) -> Result<String, Error> {
         "backend": backend.name(),
         "adapter": backend.adapter(),
     }))
+}
+
+/// A flight whose state became non-finite is an error ([`Error::Diverged`], exit 8) once its
+/// CSV is written, so a script does not take NaN rows for a result.
+fn refuse_diverged(flight: &Flight, out: &std::path::Path) -> Result<(), Error> {
+    let first_bad = flight.rows.iter().find(|(_, v)| v.iter().any(|x| !x.is_finite())).map(|(t, _)| *t);
+    if !flight.diverged && first_bad.is_none() {
+        return Ok(());
+    }
+    let at = first_bad.map_or_else(String::new, |t| format!("; the first non-finite row is at t = {t} s"));
+    Err(Error::Diverged(format!(
+        "the state became non-finite within {} frames{at}; the {} rows recorded are in {}",
+        flight.frames,
+        flight.rows.len(),
+        out.display()
+    )))
 }

@@ -1,0 +1,73 @@
+//! Hostile sizes and ranges are refused up front with a message naming the key or flag and
+//! the bound, before anything is written: crossed task limits, sizes beyond the machine's
+//! memory, huge thread counts, altitudes outside the standard atmosphere; a diverging `ftma
+//! fly` exits 8 with its CSV kept; empty `--params-json` and a bad `--jsbsim-root` are named.
+
+use crate::common;
+
+use std::path::PathBuf;
+use std::process::Command;
+
+const FTMA: &str = env!("CARGO_BIN_EXE_ftma");
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ftma-hostile-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// Exit code and stderr.
+fn run(args: &[&str]) -> (i32, String) {
+    let out = Command::new(FTMA).args(args).output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).to_string())
+}
+
+fn toy() -> String {
+    common::repo().join("tests/data/toy/toy.xml").to_str().unwrap().to_string()
+}
+
+/// The toy aircraft with a pitch inertia so small that the first frames overflow.
+fn diverging_toy() -> PathBuf {
+    let src = common::repo().join("tests/data/toy");
+    let dir = tmp("diverging-toy");
+    for sub in ["Engines", "Systems"] {
+        std::fs::create_dir_all(dir.join(sub)).unwrap();
+        for f in std::fs::read_dir(src.join(sub)).unwrap() {
+            let f = f.unwrap();
+            std::fs::copy(f.path(), dir.join(sub).join(f.file_name())).unwrap();
+        }
+    }
+    let text = std::fs::read_to_string(src.join("toy.xml")).unwrap();
+    let edited = text.replace("<iyy unit=\"SLUG*FT2\"> 20000 </iyy>", "<iyy unit=\"SLUG*FT2\"> 1e-30 </iyy>");
+    assert_ne!(text, edited);
+    std::fs::write(dir.join("toy.xml"), edited).unwrap();
+    dir.join("toy.xml")
+}
+
+#[test]
+fn a_diverging_fly_exits_8_and_keeps_its_csv() {
+    let model = diverging_toy();
+    let out = tmp("diverged").with_extension("csv");
+    let (c, err) = run(&[
+        "fly",
+        "--aircraft",
+        model.to_str().unwrap(),
+        "--trim",
+        "none",
+        "--duration",
+        "1",
+        "--backend",
+        "cpu",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(c, 8, "{err}");
+    assert!(err.contains("diverged") && err.contains(out.to_str().unwrap()), "{err}");
+    let csv = std::fs::read_to_string(&out).unwrap();
+    assert!(csv.starts_with("t,position/h-sl-ft"), "{csv}");
+    assert!(csv.lines().count() > 2 && csv.contains("NaN"), "{csv}");
+    // The healthy toy flies and exits 0.
+    let (c, err) = run(&["fly", "--aircraft", &toy(), "--duration", "1", "--backend", "cpu", "--out", out.to_str().unwrap()]);
+    assert_eq!(c, 0, "{err}");
+    let _ = std::fs::remove_file(&out);
+}
