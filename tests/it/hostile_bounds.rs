@@ -26,6 +26,14 @@ fn toy() -> String {
     common::repo().join("tests/data/toy/toy.xml").to_str().unwrap().to_string()
 }
 
+#[test]
+fn a_huge_thread_count_is_a_usage_error_naming_the_bound() {
+    let (c, err) = run(&["bench", "fdm", "--aircraft", &toy(), "--threads", "100000", "--backend", "cpu"]);
+    assert_eq!(c, 2, "{err}");
+    assert!(err.contains("--threads 100000") && err.contains("at most 4 ×"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
 /// The toy aircraft with a pitch inertia so small that the first frames overflow.
 fn diverging_toy() -> PathBuf {
     let src = common::repo().join("tests/data/toy");
