@@ -32,6 +32,14 @@ pub fn initial_condition(a: &AircraftIc) -> Result<InitialCondition, Error> {
             return Err(Error::Usage(format!("{name} must be a finite number")));
         }
     }
+    if !crate::fdm::atmosphere::supports(a.altitude_ft as f64) {
+        return Err(Error::Usage(format!(
+            "--altitude-ft {} is outside the standard atmosphere's range [{}, {}] ft",
+            a.altitude_ft,
+            crate::fdm::atmosphere::MIN_ALTITUDE_FT,
+            crate::fdm::atmosphere::MAX_ALTITUDE_FT
+        )));
+    }
     if a.lat_deg.abs() > 89.0 {
         return Err(Error::Usage("--lat-deg must be within ±89° (the local-level equations are singular at the poles)".into()));
     }

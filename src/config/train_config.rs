@@ -121,6 +121,7 @@ impl TrainConfig {
         if !(self.task.trial_seconds > 0.0) {
             return bad("task.trial_seconds", "must be > 0".into());
         }
+        self.validate_task()?;
         if self.cost.h_tol_ft <= 0.0 || self.cost.m_tol <= 0.0 {
             return bad("cost.h_tol_ft", "tolerances must be > 0".into());
         }
@@ -148,6 +149,69 @@ impl TrainConfig {
             }
             if !(r[1] > r[0]) {
                 return bad(&format!("observation.ranges.{k}"), format!("{r:?} is not an increasing range"));
+            }
+        }
+        Ok(())
+    }
+
+    /// The task's values: finite, limits as increasing ranges, the crash altitude below the
+    /// ceiling, the start (± the evaluation's altitude spread) inside the standard
+    /// atmosphere's range.
+    #[allow(clippy::neg_cmp_op_on_partial_ord, reason = "a negated comparison also rejects NaN")]
+    fn validate_task(&self) -> Result<(), Error> {
+        let t = &self.task;
+        let bad = |key: &str, why: String| Err(Error::invalid(key, why));
+        let values = [
+            ("task.start_altitude_ft", t.start_altitude_ft),
+            ("task.start_mach", t.start_mach),
+            ("task.target_altitude_ft", t.target_altitude_ft),
+            ("task.target_mach", t.target_mach),
+            ("task.trial_seconds", t.trial_seconds),
+            ("task.decision_hz", t.decision_hz),
+            ("task.crash_altitude_ft", t.crash_altitude_ft),
+            ("task.ceiling_ft", t.ceiling_ft),
+            ("task.alpha_limits_deg", t.alpha_limits_deg[0]),
+            ("task.alpha_limits_deg", t.alpha_limits_deg[1]),
+            ("task.beta_limit_deg", t.beta_limit_deg),
+            ("task.mach_limits", t.mach_limits[0]),
+            ("task.mach_limits", t.mach_limits[1]),
+            ("task.capture_altitude_ft", t.capture_altitude_ft),
+            ("task.capture_mach", t.capture_mach),
+            ("eval.spread_altitude_ft", self.eval.spread_altitude_ft),
+            ("eval.spread_mach", self.eval.spread_mach),
+            ("eval.spread_heading_deg", self.eval.spread_heading_deg),
+        ];
+        for (key, v) in values {
+            if !v.is_finite() {
+                return bad(key, format!("{v} is not a finite number"));
+            }
+        }
+        for (key, [lo, hi]) in [("task.alpha_limits_deg", t.alpha_limits_deg), ("task.mach_limits", t.mach_limits)] {
+            if !(hi > lo) {
+                return bad(key, format!("[{lo}, {hi}] is not an increasing range (min < max)"));
+            }
+        }
+        if !(t.crash_altitude_ft < t.ceiling_ft) {
+            return bad("task.crash_altitude_ft", format!("{} must be below task.ceiling_ft ({})", t.crash_altitude_ft, t.ceiling_ft));
+        }
+        if !(t.start_mach > 0.0) {
+            return bad("task.start_mach", format!("{} must be > 0", t.start_mach));
+        }
+        if !(t.beta_limit_deg > 0.0) {
+            return bad("task.beta_limit_deg", format!("{} must be > 0", t.beta_limit_deg));
+        }
+        let (lo, hi) = (crate::fdm::atmosphere::MIN_ALTITUDE_FT, crate::fdm::atmosphere::MAX_ALTITUDE_FT);
+        let spread = self.eval.spread_altitude_ft.abs();
+        for (key, h) in [("task.start_altitude_ft", t.start_altitude_ft - spread), ("task.start_altitude_ft", t.start_altitude_ft + spread)]
+        {
+            if !crate::fdm::atmosphere::supports(h) {
+                return bad(
+                    key,
+                    format!(
+                        "{} (± eval.spread_altitude_ft {spread}) is outside the standard atmosphere's range [{lo}, {hi}] ft",
+                        t.start_altitude_ft
+                    ),
+                );
             }
         }
         Ok(())
@@ -198,6 +262,25 @@ mod tests {
         assert!(e(&["learning.algorithm=es", "es.fitness=speed"]).contains("es.fitness"));
         let f = TrainConfig::resolve(Some(("x.toml", "[learning]\nlamda = 0.3\n")), &[]).unwrap_err().to_string();
         assert!(f.contains("lamda"), "{f}");
+    }
+
+    #[test]
+    fn bad_task_values_name_the_key() {
+        let e = |sets: &[&str]| match TrainConfig::resolve(None, &sets.iter().map(|s| s.to_string()).collect::<Vec<_>>()) {
+            Err(Error::InvalidValue { key, message }) => format!("{key}: {message}"),
+            other => panic!("{sets:?}: {other:?}"),
+        };
+        assert!(e(&["task.alpha_limits_deg=[30.0, -10.0]"]).starts_with("task.alpha_limits_deg: [30, -10] is not an increasing"));
+        assert!(e(&["task.alpha_limits_deg=[5.0, 5.0]"]).starts_with("task.alpha_limits_deg"));
+        assert!(e(&["task.mach_limits=[1.5, 0.2]"]).starts_with("task.mach_limits"));
+        assert!(e(&["task.crash_altitude_ft=30000.0"]).starts_with("task.crash_altitude_ft"));
+        assert!(e(&["task.ceiling_ft=500.0"]).starts_with("task.crash_altitude_ft"));
+        assert!(e(&["task.target_mach=nan"]).starts_with("task.target_mach: NaN is not a finite"));
+        assert!(e(&["task.ceiling_ft=inf"]).starts_with("task.ceiling_ft"));
+        assert!(e(&["task.alpha_limits_deg=[-10.0, inf]"]).starts_with("task.alpha_limits_deg"));
+        assert!(e(&["task.start_altitude_ft=-30000.0"]).contains("standard atmosphere"));
+        assert!(e(&["task.start_altitude_ft=-4900.0"]).starts_with("task.start_altitude_ft"), "the evaluation's spread goes below");
+        assert!(TrainConfig::resolve(None, &["task.start_altitude_ft=-4000.0".into()]).is_ok());
     }
 
     #[test]

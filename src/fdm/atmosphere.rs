@@ -26,6 +26,18 @@ const T_BASE: [f32; 9] = [518.67, 389.97, 389.97, 411.57, 487.17, 487.17, 386.37
 /// Top of the table (ft).
 const H_TOP: f32 = 298_556.44;
 
+/// The lowest geometric altitude (ft) the model supports: JSBSim's 1976 table starts at about
+/// −5,000 ft geopotential (below it the temperature is extrapolated, and clamped at −10,000).
+pub const MIN_ALTITUDE_FT: f32 = -5_000.0;
+/// The highest geometric altitude (ft) the model supports: the table's top (298,556 ft
+/// geopotential, about 302,900 ft geometric; above it the last layer is extrapolated).
+pub const MAX_ALTITUDE_FT: f32 = 302_000.0;
+
+/// Whether a geometric altitude (ft) lies in the range the model supports (NaN does not).
+pub fn supports(h_ft: f64) -> bool {
+    (MIN_ALTITUDE_FT as f64..=MAX_ALTITUDE_FT as f64).contains(&h_ft)
+}
+
 /// Lapse rate of layer `i` (°R/ft).
 fn lapse(i: usize) -> f32 {
     let top = if i + 1 < H_BASE.len() { H_BASE[i + 1] } else { H_TOP };
@@ -184,6 +196,13 @@ mod tests {
             assert!((pressure_altitude(p) - h).abs() < 1.0 + h * 2e-5, "{h}: {}", pressure_altitude(p));
             assert!((density_altitude(rho) - h).abs() < 1.0 + h * 2e-5, "{h}: {}", density_altitude(rho));
         }
+    }
+
+    #[test]
+    fn the_supported_range_lies_inside_the_table() {
+        assert!(geopotential(MIN_ALTITUDE_FT) > -10_000.0);
+        assert!(geopotential(MAX_ALTITUDE_FT) < H_TOP);
+        assert!(supports(0.0) && supports(-4_999.0) && !supports(-30_000.0) && !supports(f64::NAN) && !supports(400_000.0));
     }
 
     #[test]

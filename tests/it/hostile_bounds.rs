@@ -26,12 +26,49 @@ fn toy() -> String {
     common::repo().join("tests/data/toy/toy.xml").to_str().unwrap().to_string()
 }
 
+/// `ftma train --set KEY=VALUE --out DIR` fails with `code`, stderr holds every `expect`, and
+/// DIR was never created.
+fn train_refused(set: &str, code: i32, expect: &[&str]) {
+    let out = tmp("train-refused");
+    let (c, err) = run(&["train", "--backend", "cpu", "--set", set, "--out", out.to_str().unwrap()]);
+    assert_eq!(c, code, "{set}: {err}");
+    for e in expect {
+        assert!(err.contains(e), "{set}: stderr lacks '{e}':\n{err}");
+    }
+    assert!(!out.exists(), "{set}: the run wrote {}", out.display());
+}
+
+#[test]
+fn crossed_or_non_finite_task_values_are_refused_naming_the_key() {
+    train_refused("task.alpha_limits_deg=[30.0, -10.0]", 3, &["task.alpha_limits_deg", "increasing"]);
+    train_refused("task.mach_limits=[1.5, 0.2]", 3, &["task.mach_limits", "increasing"]);
+    train_refused("task.crash_altitude_ft=30000.0", 3, &["task.crash_altitude_ft", "task.ceiling_ft"]);
+    train_refused("task.ceiling_ft=nan", 3, &["task.ceiling_ft", "finite"]);
+    train_refused("task.target_altitude_ft=inf", 3, &["task.target_altitude_ft", "finite"]);
+}
+
 #[test]
 fn a_huge_thread_count_is_a_usage_error_naming_the_bound() {
     let (c, err) = run(&["bench", "fdm", "--aircraft", &toy(), "--threads", "100000", "--backend", "cpu"]);
     assert_eq!(c, 2, "{err}");
     assert!(err.contains("--threads 100000") && err.contains("at most 4 ×"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn altitudes_outside_the_standard_atmosphere_are_refused() {
+    let out = tmp("low-fly").with_extension("csv");
+    for args in [
+        vec!["trim", "--aircraft", &toy(), "--altitude-ft=-30000"],
+        vec!["fly", "--aircraft", &toy(), "--altitude-ft=-30000", "--duration", "1", "--backend", "cpu", "--out", out.to_str().unwrap()],
+        vec!["trim", "--aircraft", &toy(), "--altitude-ft=400000"],
+    ] {
+        let (c, err) = run(&args);
+        assert_eq!(c, 2, "{args:?}: {err}");
+        assert!(err.contains("--altitude-ft") && err.contains("standard atmosphere"), "{err}");
+    }
+    assert!(!out.exists());
+    train_refused("task.start_altitude_ft=-30000.0", 3, &["task.start_altitude_ft", "standard atmosphere"]);
 }
 
 /// The toy aircraft with a pitch inertia so small that the first frames overflow.
