@@ -41,6 +41,7 @@ fn measure(cfg: &TrainConfig, agents: usize, trials: usize, threads: usize, back
     cfg.agents = agents;
     cfg.trials = trials;
     cfg.eval.perturbed = 0;
+    cfg.check_memory(agents)?;
     crate::host::thread_pool(Some(threads))?.install(|| {
         let setup = Setup::new(cfg)?;
         let frames = setup.cfg.frames_per_decision();

@@ -74,6 +74,7 @@ pub fn eval_on(a: &EvalArgs, backend: &Backend) -> Result<String, Error> {
         serde_json::from_value(side["config"].clone()).map_err(|e| Error::Config(format!("{}: config: {e}", side_path.display())))?;
     cfg.eval.perturbed = a.trials - 1;
     cfg.validate()?;
+    cfg.check_memory(1)?; // ftma eval evaluates one agent
     let (net, ages, _) = crate::train::checkpoint::load_agent(&a.checkpoint)?;
     let setup = Setup::new(cfg)?;
     if net.outputs != setup.world.tableau.len() || net.inputs != crate::task::observation::N {

@@ -57,7 +57,8 @@ impl Layers {
 
 impl TrainConfig {
     /// Resolves defaults < `file` (its name and text) < `sets` (`key=value`), then checks
-    /// keys, values and ranges; errors name the key.
+    /// keys, values and ranges (errors name the key) and the run's estimated memory
+    /// ([`TrainConfig::check_memory`]).
     pub fn resolve(file: Option<(&str, &str)>, sets: &[String]) -> Result<Self, Error> {
         let defaults = toml::Value::try_from(TrainConfig::default())
             .map_err(|e| Error::Serialize { what: "the default configuration".into(), message: e.to_string() })?;
@@ -74,6 +75,7 @@ impl TrainConfig {
         let text = toml::to_string(&v).map_err(|e| Error::Serialize { what: "the merged configuration".into(), message: e.to_string() })?;
         let cfg: TrainConfig = toml::from_str(&text).map_err(|e| describe_toml_error(&e, &text))?;
         cfg.validate()?;
+        cfg.check_memory(cfg.agents)?;
         Ok(cfg)
     }
 }

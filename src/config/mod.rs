@@ -7,6 +7,7 @@
 
 pub mod es;
 pub mod layers;
+pub mod memory;
 pub mod params_json;
 pub mod provenance;
 mod sections;

@@ -48,6 +48,68 @@ fn crossed_or_non_finite_task_values_are_refused_naming_the_key() {
 }
 
 #[test]
+fn sizes_beyond_the_memory_limit_are_refused_before_anything_is_written() {
+    for set in ["agents=1000000000", "network.hidden=100000000", "task.trial_seconds=1e12"] {
+        train_refused(set, 3, &["GiB of memory", "but the limit is"]);
+    }
+    let (c, err) = run(&["bench", "train", "--agents", "1000000000", "--trials", "1", "--paper-trials", "0", "--backend", "cpu"]);
+    assert_eq!(c, 3, "{err}");
+    assert!(err.contains("agents = 1000000000") && err.contains("but the limit is"), "{err}");
+    // An explicit limit: the smoke config fits in 1 GiB and not in 100 KiB.
+    let smoke = common::repo().join("configs/smoke.toml");
+    let o = Command::new(FTMA)
+        .args(["config", "show", "--config", smoke.to_str().unwrap()])
+        .env("FTMA_MEMORY_LIMIT_GIB", "0.0001")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert!(err.contains("FTMA_MEMORY_LIMIT_GIB"), "{err}");
+    let o = Command::new(FTMA)
+        .args(["config", "show", "--config", smoke.to_str().unwrap()])
+        .env("FTMA_MEMORY_LIMIT_GIB", "1")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn eval_with_a_billion_trials_is_refused_before_meta_json() {
+    let run_dir = tmp("eval-run");
+    let smoke = common::repo().join("configs/smoke.toml");
+    let (c, err) = run(&[
+        "train",
+        "--config",
+        smoke.to_str().unwrap(),
+        "--backend",
+        "cpu",
+        "--set",
+        "trials=1",
+        "--out",
+        run_dir.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(c, 0, "{err}");
+    let eval_dir = run_dir.join("eval-huge");
+    let ckpt = run_dir.join("checkpoints/agent000.safetensors");
+    let (c, err) = run(&[
+        "eval",
+        "--backend",
+        "cpu",
+        "--checkpoint",
+        ckpt.to_str().unwrap(),
+        "--trials",
+        "1000000000",
+        "--out",
+        eval_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(c, 3, "{err}");
+    assert!(err.contains("GiB of memory") && err.contains("eval.perturbed = 999999999"), "{err}");
+    assert!(!eval_dir.join("meta.json").exists(), "meta.json was written");
+    let _ = std::fs::remove_dir_all(&run_dir);
+}
+
+#[test]
 fn a_huge_thread_count_is_a_usage_error_naming_the_bound() {
     let (c, err) = run(&["bench", "fdm", "--aircraft", &toy(), "--threads", "100000", "--backend", "cpu"]);
     assert_eq!(c, 2, "{err}");
