@@ -31,5 +31,16 @@ pub fn list(root: Option<&Path>) -> Result<String, Error> {
     let Some(r) = crate::fdm::jsbsim::root::jsbsim_root(root) else {
         return Err(Error::AircraftNotFound("no JSBSim root (give --jsbsim-root, set JSBSIM_ROOT, or pip install jsbsim==1.3.3)".into()));
     };
-    Ok(crate::fdm::jsbsim::root::list_aircraft(&r).join("\n"))
+    if !r.is_dir() {
+        return Err(Error::AircraftNotFound(format!("JSBSim root {} is not a directory", r.display())));
+    }
+    let names = crate::fdm::jsbsim::root::list_aircraft(&r);
+    if names.is_empty() {
+        return Err(Error::AircraftNotFound(format!(
+            "no aircraft under JSBSim root {} (expected {}/aircraft/NAME/NAME.xml)",
+            r.display(),
+            r.display()
+        )));
+    }
+    Ok(names.join("\n"))
 }

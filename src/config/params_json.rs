@@ -9,6 +9,11 @@ use crate::error::Error;
 /// starts with `{` or `[`, else a file holding it. An object with a `params` object inside (Optuna's
 /// `ask` output) uses that.
 pub fn sets(arg: &str) -> Result<Vec<String>, Error> {
+    if arg.trim().is_empty() {
+        return Err(Error::Config(
+            "--params-json: the argument is empty (give inline JSON such as '{\"learning.lambda\": 0.5}' or a file holding it)".into(),
+        ));
+    }
     let text = if arg.trim_start().starts_with(['{', '[']) {
         arg.to_string()
     } else {
@@ -85,6 +90,8 @@ mod tests {
         assert!(e(r#"{"learning": {"lambda": 0.5}}"#).contains("learning"));
         assert!(e(r#"{"learning.lambda": null}"#).contains("learning.lambda"));
         assert!(e("/no/such/params.json").contains("params.json"));
+        assert!(e("").contains("--params-json: the argument is empty"), "{}", e(""));
+        assert!(e("  ").contains("empty"));
         let unknown = TrainConfig::resolve(None, &sets(r#"{"learning.lamda": 0.5}"#).unwrap()).unwrap_err().to_string();
         assert!(unknown.contains("lamda"), "{unknown}");
     }

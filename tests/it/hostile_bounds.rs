@@ -178,3 +178,19 @@ fn a_diverging_fly_exits_8_and_keeps_its_csv() {
     assert_eq!(c, 0, "{err}");
     let _ = std::fs::remove_file(&out);
 }
+
+#[test]
+fn an_empty_params_json_and_a_bad_jsbsim_root_are_named() {
+    let (c, err) = run(&["train", "--params-json", ""]);
+    assert_eq!(c, 3, "{err}");
+    assert!(err.contains("--params-json: the argument is empty"), "{err}");
+    assert!(!err.contains("No such file"), "{err}");
+    let (c, err) = run(&["aircraft", "list", "--jsbsim-root", "/nonexistent/jsbsim-root"]);
+    assert_eq!(c, 4, "{err}");
+    assert!(err.contains("/nonexistent/jsbsim-root"), "{err}");
+    let empty = tmp("empty-root");
+    std::fs::create_dir_all(&empty).unwrap();
+    let (c, err) = run(&["aircraft", "list", "--jsbsim-root", empty.to_str().unwrap()]);
+    assert_eq!(c, 4, "{err}");
+    assert!(err.contains(empty.to_str().unwrap()) && err.contains("no aircraft"), "{err}");
+}
