@@ -1,0 +1,196 @@
+//! Hostile sizes and ranges are refused up front with a message naming the key or flag and
+//! the bound, before anything is written: crossed task limits, sizes beyond the machine's
+//! memory, huge thread counts, altitudes outside the standard atmosphere; a diverging `ftma
+//! fly` exits 8 with its CSV kept; empty `--params-json` and a bad `--jsbsim-root` are named.
+
+use crate::common;
+
+use std::path::PathBuf;
+use std::process::Command;
+
+const FTMA: &str = env!("CARGO_BIN_EXE_ftma");
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ftma-hostile-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// Exit code and stderr.
+fn run(args: &[&str]) -> (i32, String) {
+    let out = Command::new(FTMA).args(args).output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).to_string())
+}
+
+fn toy() -> String {
+    common::repo().join("tests/data/toy/toy.xml").to_str().unwrap().to_string()
+}
+
+/// `ftma train --set KEY=VALUE --out DIR` fails with `code`, stderr holds every `expect`, and
+/// DIR was never created.
+fn train_refused(set: &str, code: i32, expect: &[&str]) {
+    let out = tmp("train-refused");
+    let (c, err) = run(&["train", "--backend", "cpu", "--set", set, "--out", out.to_str().unwrap()]);
+    assert_eq!(c, code, "{set}: {err}");
+    for e in expect {
+        assert!(err.contains(e), "{set}: stderr lacks '{e}':\n{err}");
+    }
+    assert!(!out.exists(), "{set}: the run wrote {}", out.display());
+}
+
+#[test]
+fn crossed_or_non_finite_task_values_are_refused_naming_the_key() {
+    train_refused("task.alpha_limits_deg=[30.0, -10.0]", 3, &["task.alpha_limits_deg", "increasing"]);
+    train_refused("task.mach_limits=[1.5, 0.2]", 3, &["task.mach_limits", "increasing"]);
+    train_refused("task.crash_altitude_ft=30000.0", 3, &["task.crash_altitude_ft", "task.ceiling_ft"]);
+    train_refused("task.ceiling_ft=nan", 3, &["task.ceiling_ft", "finite"]);
+    train_refused("task.target_altitude_ft=inf", 3, &["task.target_altitude_ft", "finite"]);
+}
+
+#[test]
+fn sizes_beyond_the_memory_limit_are_refused_before_anything_is_written() {
+    for set in ["agents=1000000000", "network.hidden=100000000", "task.trial_seconds=1e12"] {
+        train_refused(set, 3, &["GiB of memory", "but the limit is"]);
+    }
+    let (c, err) = run(&["bench", "train", "--agents", "1000000000", "--trials", "1", "--paper-trials", "0", "--backend", "cpu"]);
+    assert_eq!(c, 3, "{err}");
+    assert!(err.contains("agents = 1000000000") && err.contains("but the limit is"), "{err}");
+    // An explicit limit: the smoke config fits in 1 GiB and not in 100 KiB.
+    let smoke = common::repo().join("configs/smoke.toml");
+    let o = Command::new(FTMA)
+        .args(["config", "show", "--config", smoke.to_str().unwrap()])
+        .env("FTMA_MEMORY_LIMIT_GIB", "0.0001")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert!(err.contains("FTMA_MEMORY_LIMIT_GIB"), "{err}");
+    let o = Command::new(FTMA)
+        .args(["config", "show", "--config", smoke.to_str().unwrap()])
+        .env("FTMA_MEMORY_LIMIT_GIB", "1")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn eval_with_a_billion_trials_is_refused_before_meta_json() {
+    let run_dir = tmp("eval-run");
+    let smoke = common::repo().join("configs/smoke.toml");
+    let (c, err) = run(&[
+        "train",
+        "--config",
+        smoke.to_str().unwrap(),
+        "--backend",
+        "cpu",
+        "--set",
+        "trials=1",
+        "--out",
+        run_dir.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(c, 0, "{err}");
+    let eval_dir = run_dir.join("eval-huge");
+    let ckpt = run_dir.join("checkpoints/agent000.safetensors");
+    let (c, err) = run(&[
+        "eval",
+        "--backend",
+        "cpu",
+        "--checkpoint",
+        ckpt.to_str().unwrap(),
+        "--trials",
+        "1000000000",
+        "--out",
+        eval_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(c, 3, "{err}");
+    assert!(err.contains("GiB of memory") && err.contains("eval.perturbed = 999999999"), "{err}");
+    assert!(!eval_dir.join("meta.json").exists(), "meta.json was written");
+    let _ = std::fs::remove_dir_all(&run_dir);
+}
+
+#[test]
+fn a_huge_thread_count_is_a_usage_error_naming_the_bound() {
+    let (c, err) = run(&["bench", "fdm", "--aircraft", &toy(), "--threads", "100000", "--backend", "cpu"]);
+    assert_eq!(c, 2, "{err}");
+    assert!(err.contains("--threads 100000") && err.contains("at most 4 ×"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn altitudes_outside_the_standard_atmosphere_are_refused() {
+    let out = tmp("low-fly").with_extension("csv");
+    for args in [
+        vec!["trim", "--aircraft", &toy(), "--altitude-ft=-30000"],
+        vec!["fly", "--aircraft", &toy(), "--altitude-ft=-30000", "--duration", "1", "--backend", "cpu", "--out", out.to_str().unwrap()],
+        vec!["trim", "--aircraft", &toy(), "--altitude-ft=400000"],
+    ] {
+        let (c, err) = run(&args);
+        assert_eq!(c, 2, "{args:?}: {err}");
+        assert!(err.contains("--altitude-ft") && err.contains("standard atmosphere"), "{err}");
+    }
+    assert!(!out.exists());
+    train_refused("task.start_altitude_ft=-30000.0", 3, &["task.start_altitude_ft", "standard atmosphere"]);
+}
+
+/// The toy aircraft with a pitch inertia so small that the first frames overflow.
+fn diverging_toy() -> PathBuf {
+    let src = common::repo().join("tests/data/toy");
+    let dir = tmp("diverging-toy");
+    for sub in ["Engines", "Systems"] {
+        std::fs::create_dir_all(dir.join(sub)).unwrap();
+        for f in std::fs::read_dir(src.join(sub)).unwrap() {
+            let f = f.unwrap();
+            std::fs::copy(f.path(), dir.join(sub).join(f.file_name())).unwrap();
+        }
+    }
+    let text = std::fs::read_to_string(src.join("toy.xml")).unwrap();
+    let edited = text.replace("<iyy unit=\"SLUG*FT2\"> 20000 </iyy>", "<iyy unit=\"SLUG*FT2\"> 1e-30 </iyy>");
+    assert_ne!(text, edited);
+    std::fs::write(dir.join("toy.xml"), edited).unwrap();
+    dir.join("toy.xml")
+}
+
+#[test]
+fn a_diverging_fly_exits_8_and_keeps_its_csv() {
+    let model = diverging_toy();
+    let out = tmp("diverged").with_extension("csv");
+    let (c, err) = run(&[
+        "fly",
+        "--aircraft",
+        model.to_str().unwrap(),
+        "--trim",
+        "none",
+        "--duration",
+        "1",
+        "--backend",
+        "cpu",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(c, 8, "{err}");
+    assert!(err.contains("diverged") && err.contains(out.to_str().unwrap()), "{err}");
+    let csv = std::fs::read_to_string(&out).unwrap();
+    assert!(csv.starts_with("t,position/h-sl-ft"), "{csv}");
+    assert!(csv.lines().count() > 2 && csv.contains("NaN"), "{csv}");
+    // The healthy toy flies and exits 0.
+    let (c, err) = run(&["fly", "--aircraft", &toy(), "--duration", "1", "--backend", "cpu", "--out", out.to_str().unwrap()]);
+    assert_eq!(c, 0, "{err}");
+    let _ = std::fs::remove_file(&out);
+}
+
+#[test]
+fn an_empty_params_json_and_a_bad_jsbsim_root_are_named() {
+    let (c, err) = run(&["train", "--params-json", ""]);
+    assert_eq!(c, 3, "{err}");
+    assert!(err.contains("--params-json: the argument is empty"), "{err}");
+    assert!(!err.contains("No such file"), "{err}");
+    let (c, err) = run(&["aircraft", "list", "--jsbsim-root", "/nonexistent/jsbsim-root"]);
+    assert_eq!(c, 4, "{err}");
+    assert!(err.contains("/nonexistent/jsbsim-root"), "{err}");
+    let empty = tmp("empty-root");
+    std::fs::create_dir_all(&empty).unwrap();
+    let (c, err) = run(&["aircraft", "list", "--jsbsim-root", empty.to_str().unwrap()]);
+    assert_eq!(c, 4, "{err}");
+    assert!(err.contains(empty.to_str().unwrap()) && err.contains("no aircraft"), "{err}");
+}
