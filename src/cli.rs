@@ -443,6 +443,9 @@ pub struct FlyArgs {
     /// Output CSV file.
     #[arg(long)]
     pub out: PathBuf,
+    /// Replace an existing --out file (default: refuse, exit 2).
+    #[arg(long)]
+    pub overwrite: bool,
 }
 
 #[derive(Debug, Clone, Args)]

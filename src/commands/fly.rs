@@ -62,10 +62,23 @@ pub fn simulate(args: &FlyArgs, backend: &Backend) -> Result<Flight, Error> {
     Ok(Flight { names, rows: r.rows, frames: r.frames, diverged: r.diverged, wall_s: r.wall_s })
 }
 
+/// An existing `--out` file is kept unless `--overwrite` (exit 2, naming it), as `ftma train`
+/// and `ftma eval` keep an earlier run's directory.
+fn refuse_existing_out(args: &FlyArgs) -> Result<(), Error> {
+    if args.out.exists() && !args.overwrite {
+        return Err(Error::Usage(format!(
+            "--out {}: the file already exists; choose another file or pass --overwrite to replace it",
+            args.out.display()
+        )));
+    }
+    Ok(())
+}
+
 /// Runs `ftma fly` on the backend `--backend` names (default auto): writes the CSV and
 /// returns a one-line JSON summary.
 pub fn run(args: &FlyArgs, device: &DeviceArgs) -> Result<String, Error> {
     let backend = backend::from_flags(device.backend, BackendChoice::Auto, device.adapter.name.as_deref(), true)?;
+    refuse_existing_out(args)?;
     let flight = simulate(args, &backend)?;
     let file = std::fs::File::create(&args.out).map_err(|e| Error::io(&args.out, e))?;
     let mut out = std::io::BufWriter::new(file);

@@ -85,6 +85,7 @@ fn ftma_flight(aircraft: &str, alt: f32, mach: f32, controls: PathBuf, record: V
         record,
         every,
         out: PathBuf::new(),
+        overwrite: false,
     };
     let f = ftma::commands::fly::simulate(&args, &ftma::backend::Backend::Cpu).unwrap_or_else(|e| panic!("{aircraft}: {e}"));
     assert!(!f.diverged, "{aircraft} diverged");

@@ -11,6 +11,7 @@ mod completions;
 mod fcs_components;
 mod gpu_parity;
 mod gpu_train;
+mod hostile_sweep;
 mod jsbsim_match;
 mod layers;
 mod plot;
