@@ -180,6 +180,35 @@ pub fn points(spec: &Spec, seed: u64) -> (Vec<BTreeMap<String, toml::Value>>, us
     (out, duplicates)
 }
 
+/// The most members a plan may have unless `FTMA_MAX_MEMBERS` says otherwise.
+pub const DEFAULT_MAX_MEMBERS: usize = 100_000;
+/// The environment variable that sets the member cap.
+pub const MAX_MEMBERS_VAR: &str = "FTMA_MAX_MEMBERS";
+
+/// The member cap: `FTMA_MAX_MEMBERS` (a positive integer), else [`DEFAULT_MAX_MEMBERS`].
+pub fn max_members() -> Result<usize, Error> {
+    match std::env::var(MAX_MEMBERS_VAR) {
+        Err(_) => Ok(DEFAULT_MAX_MEMBERS),
+        Ok(v) => match v.trim().parse::<usize>() {
+            Ok(n) if n > 0 => Ok(n),
+            _ => Err(Error::Config(format!("{MAX_MEMBERS_VAR}={v}: the member cap must be a positive integer"))),
+        },
+    }
+}
+
+/// How many members a spec expands to at most (random points that repeat are dropped
+/// later), computed without expanding it.
+pub fn member_count(spec: &Spec) -> u128 {
+    let points: u128 = match spec.method {
+        Method::Grid => spec.parameters.iter().fold(1u128, |n, p| match &p.domain {
+            Domain::Values(v) => n.saturating_mul(v.len() as u128),
+            _ => n,
+        }),
+        Method::Random => spec.samples as u128,
+    };
+    points.saturating_mul(spec.repeats as u128)
+}
+
 impl Plan {
     /// Reads a spec file and its base config, expands the members, and resolves and
     /// validates every member's configuration (errors name the key and the member).
@@ -192,6 +221,15 @@ impl Plan {
     pub fn from_text(spec_path: &Path, spec_text: &str) -> Result<Plan, Error> {
         let file = spec_path.display().to_string();
         let spec = Spec::parse(&file, spec_text)?;
+        // The member count, refused over the cap before anything is expanded.
+        let cap = max_members()?;
+        let count = member_count(&spec);
+        if count > cap as u128 {
+            return Err(Error::Config(format!(
+                "{file}: the plan has {count} members, more than the cap of {cap} ({MAX_MEMBERS_VAR}, default {DEFAULT_MAX_MEMBERS}); \
+                 split the sweep or raise {MAX_MEMBERS_VAR}"
+            )));
+        }
         let (base_name, base_text) = match &spec.base {
             Some(b) => {
                 let p = spec_path.parent().unwrap_or(Path::new(".")).join(b);

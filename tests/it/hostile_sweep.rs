@@ -16,6 +16,10 @@ fn tmp(name: &str) -> PathBuf {
     d
 }
 
+fn smoke() -> String {
+    common::repo().join("configs/smoke.toml").display().to_string().replace('\\', "/")
+}
+
 fn text(o: &Output) -> (i32, String, String) {
     (o.status.code().unwrap_or(-1), String::from_utf8_lossy(&o.stdout).to_string(), String::from_utf8_lossy(&o.stderr).to_string())
 }
@@ -45,5 +49,43 @@ fn fly_refuses_an_existing_out_file_unless_overwrite() {
     let (code, _, stderr) = run(&a.iter().map(String::as_str).collect::<Vec<_>>());
     assert_eq!(code, 0, "{stderr}");
     assert!(std::fs::read_to_string(&out).unwrap().starts_with("t,"), "replaced with the flight");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_plan_over_the_member_cap_is_refused_before_it_is_expanded() {
+    let d = tmp("cap");
+    let spec = |name: &str, body: &str| {
+        let p = d.join(name);
+        std::fs::write(&p, format!("base = \"{}\"\n{body}", smoke())).unwrap();
+        p
+    };
+    let grid = spec("grid.toml", "repeats = 100000000\n[parameters]\n\"learning.lambda\" = { values = [0.5, 0.9] }\n");
+    let random = spec(
+        "random.toml",
+        "method = \"random\"\nsamples = 100000000\n[parameters]\n\"learning.lambda\" = { distribution = \"uniform\", min = 0.1, max = 0.9 }\n",
+    );
+    let t0 = std::time::Instant::now();
+    for (p, count) in [(&grid, "200000000"), (&random, "100000000")] {
+        let (code, _, stderr) = run(&["sweep", "plan", p.to_str().unwrap()]);
+        assert_eq!(code, 3, "{stderr}");
+        assert!(stderr.contains(count) && stderr.contains("100000") && stderr.contains("FTMA_MAX_MEMBERS"), "{stderr}");
+        let out = d.join("out");
+        let (code, _, stderr) = run(&["sweep", "run", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        assert_eq!(code, 3, "{stderr}");
+        assert!(!out.exists(), "nothing written");
+    }
+    assert!(t0.elapsed().as_secs() < 30, "refused without expanding: {:?}", t0.elapsed());
+    // The cap is FTMA_MAX_MEMBERS: 4 members pass under a cap of 4 and fail under 3.
+    let small = spec("small.toml", "repeats = 2\n[parameters]\n\"learning.lambda\" = { values = [0.5, 0.9] }\n");
+    for (cap, ok) in [("4", true), ("3", false)] {
+        let o = Command::new(FTMA).args(["sweep", "plan", small.to_str().unwrap()]).env("FTMA_MAX_MEMBERS", cap).output().unwrap();
+        let (code, _, stderr) = text(&o);
+        assert_eq!(code == 0, ok, "cap {cap}: {stderr}");
+        if !ok {
+            assert_eq!(code, 3);
+            assert!(stderr.contains("4 members") && stderr.contains("cap of 3"), "{stderr}");
+        }
+    }
     let _ = std::fs::remove_dir_all(&d);
 }
