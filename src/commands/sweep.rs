@@ -79,6 +79,9 @@ pub fn run(what: &SweepCommand) -> Result<(String, Status), Error> {
                 "shard {}: {} member(s): {} completed now, {} already complete, {} resumed from saved state; {} batch(es) in {:.1} s",
                 report.shard, report.in_shard, report.completed, report.skipped, report.resumed, report.batches, report.wall_s
             );
+            if report.locked > 0 {
+                text.push_str(&format!("; {} member(s) skipped: another runner holds them", report.locked));
+            }
             if report.interrupted {
                 text.push_str(&format!(
                     "\ninterrupted: state of {} in-progress member(s) saved; rerun the same command to continue",

@@ -1,7 +1,9 @@
 //! Files a run leaves behind, below everything that knows what a run is: atomic writes
-//! ([`atomic`]) and TensorBoard event files of (tag, step, value) scalars ([`tensorboard`]).
+//! ([`atomic`]), advisory file locks that die with their process ([`lock`]) and TensorBoard
+//! event files of (tag, step, value) scalars ([`tensorboard`]).
 
 pub mod atomic;
+pub mod lock;
 pub mod tensorboard;
 
 pub use atomic::{write_atomic, write_json};

@@ -1,8 +1,10 @@
-//! A sweep member's directory: where it is, whether it is complete, its metrics files
-//! (appended to and flushed every trial; read back exactly on a resume) and its meta.json.
+//! A sweep member's directory: where it is, whether it is complete, its lock (held by the
+//! one runner that trains it, in `DIR/locks/`), its metrics files (appended to and flushed every trial; read
+//! back exactly on a resume) and its meta.json.
 
 use crate::backend::Backend;
 use crate::error::Error;
+use crate::store::lock::{try_lock, FileLock};
 use crate::store::write_atomic;
 use crate::sweep::plan::Member;
 use crate::train::meta;
@@ -13,6 +15,23 @@ use std::path::{Path, PathBuf};
 /// A member's directory.
 pub fn member_dir(out: &Path, id: &str) -> PathBuf {
     out.join("members").join(id)
+}
+
+/// Where a sweep's member locks are: `DIR/locks/<id>.lock` (beside the member directories,
+/// so a locked member that has not started yet has no directory).
+pub const LOCK_DIR: &str = "locks";
+
+/// A member's lock file: one runner holds an OS advisory lock on it while the member trains
+/// and evaluates (the lock dies with the process; the file stays).
+pub fn lock_path(out: &Path, id: &str) -> PathBuf {
+    out.join(LOCK_DIR).join(format!("{id}.lock"))
+}
+
+/// Locks a member of the sweep in `out` for this runner; None when another runner holds it.
+pub fn lock_member(out: &Path, id: &str) -> Result<Option<FileLock>, Error> {
+    let dir = out.join(LOCK_DIR);
+    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+    try_lock(&lock_path(out, id))
 }
 
 /// Whether a member's result.json says it is complete.

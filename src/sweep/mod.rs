@@ -14,6 +14,7 @@
 //!                           summary.json, state.safetensors (while in progress),
 //!                           result.json (written last, atomically)
 //! DIR/results.csv           from `ftma sweep collect`
+//! DIR/locks/<id>.lock       a member's lock, held by the runner training it (OS advisory)
 //! ```
 
 pub mod batch;

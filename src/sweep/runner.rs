@@ -10,11 +10,18 @@
 //! written last, atomically. A rerun skips finished members and continues the others from
 //! their saved state, truncating their metrics to it, so it ends with the results an
 //! uninterrupted run gives.
+//!
+//! Runners share a directory safely: each member is locked (an OS advisory lock on
+//! `locks/<id>.lock`, [`crate::sweep::member::lock_member`]) from before its state is read
+//! until its batch ends; a runner skips a member another runner holds (and says so), so two
+//! runners on one directory split the members or the second finds nothing to do. The lock
+//! dies with its process: a killed runner blocks no rerun.
 
 use crate::error::Error;
+use crate::store::lock::FileLock;
 use crate::store::write_atomic;
 use crate::sweep::batch::{groups, make_setup, run_batch};
-use crate::sweep::member::{is_complete, member_dir};
+use crate::sweep::member::{is_complete, lock_member, lock_path, member_dir};
 use crate::sweep::options::BatchOutcome;
 pub use crate::sweep::options::RunOptions;
 use crate::sweep::plan::{Member, Plan};
@@ -34,6 +41,8 @@ pub struct RunReport {
     pub skipped: usize,
     /// Continued from saved state.
     pub resumed: usize,
+    /// Skipped: another runner holds them (it trains them).
+    pub locked: usize,
     /// Completed by this run.
     pub completed: usize,
     pub batches: usize,
@@ -71,6 +80,7 @@ pub fn run(plan: &Plan, out: &Path, opts: &RunOptions) -> Result<RunReport, Erro
         in_shard: mine.len(),
         skipped: 0,
         resumed: 0,
+        locked: 0,
         completed: 0,
         batches: 0,
         interrupted: false,
@@ -80,8 +90,20 @@ pub fn run(plan: &Plan, out: &Path, opts: &RunOptions) -> Result<RunReport, Erro
     say(format!("ftma sweep: {} member(s) planned; shard {} takes {}", plan.members.len(), report.shard, mine.len()));
     // Pending members with their saved state.
     let mut pending: Vec<(&Member, Option<State>)> = vec![];
+    // Each pending member's lock, held until its batch ends.
+    let mut locks: Vec<Option<FileLock>> = vec![];
     for m in mine {
         let dir = member_dir(out, &m.id);
+        if is_complete(&dir) {
+            report.skipped += 1;
+            continue;
+        }
+        let Some(lock) = lock_member(out, &m.id)? else {
+            report.locked += 1;
+            say(format!("member {}: another runner holds {}; skipped", m.id, lock_path(out, &m.id).display()));
+            continue;
+        };
+        // Another runner may have finished it between the check and the lock.
         if is_complete(&dir) {
             report.skipped += 1;
             continue;
@@ -91,9 +113,13 @@ pub fn run(plan: &Plan, out: &Path, opts: &RunOptions) -> Result<RunReport, Erro
             report.resumed += 1;
         }
         pending.push((m, st));
+        locks.push(Some(lock));
     }
     if report.skipped > 0 {
         say(format!("{} member(s) already complete, skipped", report.skipped));
+    }
+    if report.locked > 0 {
+        say(format!("{} member(s) held by another runner, skipped", report.locked));
     }
     // Batches: compatible members at the same trial, at most max_batch each.
     let by_pos: BTreeMap<usize, usize> = pending.iter().enumerate().map(|(k, (m, _))| (m.position, k)).collect();
@@ -140,6 +166,9 @@ pub fn run(plan: &Plan, out: &Path, opts: &RunOptions) -> Result<RunReport, Erro
             members[0].cfg.aircraft.name
         ));
         let outcome = run_batch(out, &members, &mut states, g, &mut setups, opts, first, trials)?;
+        for &k in &ks {
+            locks[k] = None;
+        }
         report.batches += 1;
         match outcome {
             BatchOutcome::Done => report.completed += members.len(),

@@ -4,8 +4,8 @@
 
 use crate::common;
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
 
 const FTMA: &str = env!("CARGO_BIN_EXE_ftma");
 
@@ -26,6 +26,91 @@ fn text(o: &Output) -> (i32, String, String) {
 
 fn run(args: &[&str]) -> (i32, String, String) {
     text(&Command::new(FTMA).args(args).output().unwrap())
+}
+
+/// A sweep of 2 λ × 2 seeds (`repeats` seeds) over configs/smoke.toml with `trials` trials.
+fn lambda_sweep(d: &Path, trials: usize, repeats: usize, lambdas: &str) -> PathBuf {
+    let base = std::fs::read_to_string(smoke()).unwrap().replace("trials = 6", &format!("trials = {trials}"));
+    std::fs::write(d.join("base.toml"), base).unwrap();
+    let s = d.join("sweep.toml");
+    std::fs::write(
+        &s,
+        format!("base = \"base.toml\"\nrepeats = {repeats}\nseed = 11\n[parameters]\n\"learning.lambda\" = {{ values = [{lambdas}] }}\n"),
+    )
+    .unwrap();
+    s
+}
+
+fn sweep_cmd(spec: &Path, out: &Path, extra: &[&str]) -> Command {
+    let mut c = Command::new(FTMA);
+    c.args(["sweep", "run", spec.to_str().unwrap(), "--out", out.to_str().unwrap(), "--backend", "cpu", "--progress", "never"])
+        .args(extra)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    c
+}
+
+/// (member id, the contents of its `file`), sorted by id.
+fn member_files(out: &Path, file: &str) -> Vec<(String, String)> {
+    let Ok(dir) = std::fs::read_dir(out.join("members")) else { return vec![] };
+    let mut v: Vec<(String, String)> = dir
+        .filter_map(|e| e.ok())
+        .map(|e| (e.file_name().to_string_lossy().to_string(), std::fs::read_to_string(e.path().join(file)).unwrap_or_default()))
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn two_runners_on_one_sweep_directory_share_the_work() {
+    if common::jsbsim_root_or_skip("two_runners_on_one_sweep_directory_share_the_work").is_none() {
+        return;
+    }
+    let d = tmp("two-runners");
+    let s = lambda_sweep(&d, 6, 2, "0.5, 0.9");
+    let alone = d.join("alone");
+    let (code, _, stderr) = text(&sweep_cmd(&s, &alone, &["--quiet"]).output().unwrap());
+    assert_eq!(code, 0, "{stderr}");
+    // Two runners at once on one directory (one batch per member, so they can split them).
+    let both = d.join("both");
+    let a = sweep_cmd(&s, &both, &["--json", "--max-batch", "1"]).spawn().unwrap();
+    let b = sweep_cmd(&s, &both, &["--json", "--max-batch", "1"]).spawn().unwrap();
+    let (a, b) = (a.wait_with_output().unwrap(), b.wait_with_output().unwrap());
+    let mut completed = 0;
+    let mut locked = 0;
+    let mut said = false;
+    let mut held = 0;
+    for o in [&a, &b] {
+        let (code, stdout, stderr) = text(o);
+        assert_eq!(code, 0, "{stderr}");
+        let report: serde_json::Value = serde_json::from_str(&stdout).unwrap_or_else(|e| panic!("{e}: {stdout}"));
+        completed += report["completed"].as_u64().unwrap();
+        locked += report["locked"].as_u64().unwrap_or(0) + report["skipped"].as_u64().unwrap();
+        held += report["locked"].as_u64().unwrap_or(0);
+        said |= stderr.contains("another runner holds");
+    }
+    assert_eq!(completed, 4, "each member trained once, by one runner: {:?} {:?}", a, b);
+    assert_eq!(locked, 4, "the other runner skipped each member");
+    assert!(said || held == 0, "a runner that skipped a locked member says so");
+    assert_eq!(std::fs::read_to_string(both.join("results.csv")).unwrap(), std::fs::read_to_string(alone.join("results.csv")).unwrap());
+    assert_eq!(member_files(&both, "metrics.csv"), member_files(&alone, "metrics.csv"), "no duplicated metrics rows");
+    // A lock dies with its process: a runner SIGKILLed mid-run blocks no rerun.
+    let killed = d.join("killed");
+    let long = lambda_sweep(&d, 3000, 1, "0.5");
+    let mut child = sweep_cmd(&long, &killed, &["--quiet"]).spawn().unwrap();
+    let t0 = std::time::Instant::now();
+    while !member_files(&killed, "metrics.csv").iter().any(|(_, m)| m.lines().count() > 2) {
+        assert!(t0.elapsed().as_secs() < 120, "no trials appeared");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    let _ = child.wait();
+    let (code, stdout, stderr) = text(&sweep_cmd(&long, &killed, &["--json", "--time-budget", "2s"]).output().unwrap());
+    assert_eq!(code, 75, "{stderr}");
+    let report: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(report["locked"], 0, "{report}");
+    assert_eq!(report["batches"], 1, "the rerun trained the member: {report}");
+    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
