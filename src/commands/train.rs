@@ -61,6 +61,28 @@ fn check_checkpoint_files(a: &EvalArgs) -> Result<(), Error> {
     Ok(())
 }
 
+/// One entry of a checkpoint's identity (its metadata `key`) must equal `expected` (what
+/// `whose` says); a missing entry or another value is refused, naming the checkpoint (exit 3).
+fn check_identity(
+    a: &EvalArgs,
+    meta: &crate::train::checkpoint::Meta,
+    key: &str,
+    expected: Option<&str>,
+    whose: &str,
+) -> Result<(), Error> {
+    let found = meta.get(key).map(String::as_str);
+    if found.is_some() && found == expected {
+        return Ok(());
+    }
+    Err(Error::Config(format!(
+        "{}: the weights do not belong to {}: checkpoint {key} is {}, {whose} says {}",
+        a.checkpoint.display(),
+        a.checkpoint.with_extension("json").display(),
+        found.map_or("missing".to_string(), |v| format!("'{v}'")),
+        expected.map_or("nothing".to_string(), |v| format!("'{v}'"))
+    )))
+}
+
 /// Evaluates the checkpoint of `a` on `backend` (the ACMI export shares it).
 pub fn eval_on(a: &EvalArgs, backend: &Backend) -> Result<String, Error> {
     if a.trials == 0 {
@@ -74,9 +96,28 @@ pub fn eval_on(a: &EvalArgs, backend: &Backend) -> Result<String, Error> {
         serde_json::from_value(side["config"].clone()).map_err(|e| Error::Config(format!("{}: config: {e}", side_path.display())))?;
     cfg.eval.perturbed = a.trials - 1;
     cfg.validate()?;
-    let (net, ages, _) = crate::train::checkpoint::load_agent(&a.checkpoint)?;
+    let (net, ages, meta) = crate::train::checkpoint::load_agent(&a.checkpoint)?;
+    let agent_of = side["agent"].as_u64().map(|v| v.to_string());
+    let trials_of = side["trials"].as_u64().map(|v| v.to_string());
+    let aircraft_of = side["aircraft"].as_str().map(str::to_string);
+    // The checkpoint's identity against its sidecar and the resolved configuration (the
+    // network's own shape is checked against the configured observation and tableau below).
+    let want: [(&str, Option<String>, &str); 6] = [
+        ("aircraft", Some(cfg.aircraft.name.clone()), "the sidecar's configuration"),
+        ("aircraft", aircraft_of, "the sidecar"),
+        ("agent", agent_of, "the sidecar"),
+        ("trials", trials_of, "the sidecar"),
+        ("inputs", Some(crate::task::observation::N.to_string()), "the observation"),
+        ("hidden", Some(cfg.network.hidden.to_string()), "the sidecar's configuration"),
+    ];
+    for (key, expected, whose) in want {
+        check_identity(a, &meta, key, expected.as_deref(), whose)?;
+    }
     let setup = Setup::new(cfg)?;
-    if net.outputs != setup.world.tableau.len() || net.inputs != crate::task::observation::N {
+    let tableau = setup.world.tableau.len().to_string();
+    check_identity(a, &meta, "tableau", Some(&tableau), "the configured tableau")?;
+    check_identity(a, &meta, "outputs", Some(&tableau), "the configured tableau")?;
+    if net.outputs != setup.world.tableau.len() || net.inputs != crate::task::observation::N || net.hidden != setup.cfg.network.hidden {
         return Err(Error::Config(format!("{}: the network does not match the configured tableau/observation", a.checkpoint.display())));
     }
     let mut agent = Agent::new(side["agent"].as_u64().unwrap_or(0) as usize, &setup);

@@ -88,7 +88,15 @@ pub(crate) fn load_state(dir: &Path, m: &Member, quiet: bool) -> Option<State> {
             crate::log::warn(format!("member {}: {}: {why}; starting it afresh", m.id, p.display()));
         }
     };
-    let (net, ages, meta) = checkpoint::load_agent(&p).map_err(|e| warn(&e.to_string())).ok()?;
+    // A changed byte, an edited entry (trial count, generator) or a non-finite weight fails
+    // the load (its message names the file and what is wrong): the member starts afresh.
+    let (net, ages, meta) = checkpoint::load_agent(&p)
+        .map_err(|e| {
+            if !quiet {
+                crate::log::warn(format!("member {}: {}; starting it afresh", m.id, e.to_string().trim_start_matches("config: ")));
+            }
+        })
+        .ok()?;
     let get = |k: &str| meta.get(k).cloned().unwrap_or_default();
     let es = m.cfg.learning.algorithm == Algorithm::Es;
     let learner = (|| -> Option<Learner> {

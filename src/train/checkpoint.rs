@@ -1,6 +1,13 @@
 //! Per-agent checkpoints: the network in safetensors format (little-endian f32 tensors
 //! w1, mask, w2, v1, v2, ages; loadable with `safetensors.numpy.load_file`) and a JSON
 //! sidecar with the resolved configuration and the agent's place in the run.
+//!
+//! Every file carries a checksum in its metadata (`checksum`: FNV-1a 64 over the tensors'
+//! names, shapes and bytes and every other metadata entry, [`checksum`]); [`load_agent`]
+//! refuses a file whose checksum does not match, one without a checksum, and a network with a
+//! non-finite weight, naming the file and what is wrong. [`save_agent`] also records the
+//! network's identity (`inputs`, `hidden`, `outputs`) for a reader to check against its
+//! configuration.
 
 use crate::agent::network::QNet;
 
@@ -13,15 +20,50 @@ use crate::error::Error;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// Writes tensors (name → (shape, data)) as a safetensors file with string metadata.
+/// The metadata key of a file's checksum.
+pub const CHECKSUM_KEY: &str = "checksum";
+
+/// FNV-1a, 64 bits, continued from `h`.
+fn fnv1a(mut h: u64, bytes: &[u8]) -> u64 {
+    for b in bytes {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
+}
+
+/// The checksum of tensors and metadata (the `checksum` entry itself left out): FNV-1a 64
+/// over each tensor's name, shape and little-endian bytes, then each metadata key and value,
+/// in name order, every field length-prefixed; written as `fnv1a64:` and 16 hex digits.
+pub fn checksum(tensors: &Tensors, meta: &Meta) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let field = |h: u64, b: &[u8]| fnv1a(fnv1a(h, &(b.len() as u64).to_le_bytes()), b);
+    for (name, (shape, data)) in tensors {
+        h = field(h, name.as_bytes());
+        let dims: Vec<u8> = shape.iter().flat_map(|d| (*d as u64).to_le_bytes()).collect();
+        h = field(h, &dims);
+        let bytes: Vec<u8> = data.iter().flat_map(|v| v.to_le_bytes()).collect();
+        h = field(h, &bytes);
+    }
+    for (k, v) in meta.iter().filter(|(k, _)| k.as_str() != CHECKSUM_KEY) {
+        h = field(h, k.as_bytes());
+        h = field(h, v.as_bytes());
+    }
+    format!("fnv1a64:{h:016x}")
+}
+
+/// Writes tensors (name → (shape, data)) as a safetensors file with string metadata and its
+/// [`checksum`] (as metadata `checksum`).
 pub fn write_safetensors(
     path: &Path,
     tensors: &BTreeMap<String, (Vec<usize>, Vec<f32>)>,
     meta: &BTreeMap<String, String>,
 ) -> Result<(), Error> {
     let ser = |e: serde_json::Error| Error::Serialize { what: path.display().to_string(), message: e.to_string() };
+    let mut meta = meta.clone();
+    meta.insert(CHECKSUM_KEY.into(), checksum(tensors, &meta));
     let mut header = serde_json::Map::new();
-    header.insert("__metadata__".into(), serde_json::to_value(meta).map_err(ser)?);
+    header.insert("__metadata__".into(), serde_json::to_value(&meta).map_err(ser)?);
     let mut offset = 0usize;
     for (name, (shape, data)) in tensors {
         let len = data.len() * 4;
@@ -82,7 +124,8 @@ pub fn read_safetensors(path: &Path) -> Result<(Tensors, BTreeMap<String, String
     Ok((tensors, meta))
 }
 
-/// Saves an agent's network and GA ages.
+/// Saves an agent's network and GA ages (with the network's identity and the file's
+/// checksum in its metadata).
 pub fn save_agent(path: &Path, net: &QNet, ages: &[u32], meta: &BTreeMap<String, String>) -> Result<(), Error> {
     let n1 = net.inputs + 1;
     let nh = net.hidden + 1;
@@ -96,28 +139,61 @@ pub fn save_agent(path: &Path, net: &QNet, ages: &[u32], meta: &BTreeMap<String,
     t.insert("ages".into(), (vec![net.hidden], ages.iter().map(|a| *a as f32).collect()));
     let mut meta = meta.clone();
     meta.insert("output_bias".into(), net.output_bias.to_string());
+    // The network's identity, for a reader to check against its configuration.
+    meta.insert("inputs".into(), net.inputs.to_string());
+    meta.insert("hidden".into(), net.hidden.to_string());
+    meta.insert("outputs".into(), net.outputs.to_string());
     write_safetensors(path, &t, &meta)
 }
 
-/// Loads an agent saved by [`save_agent`].
+/// Loads an agent saved by [`save_agent`], after checking the file: its checksum (a file
+/// changed after it was written, or one without a checksum, is refused), the tensors' shapes,
+/// and that every weight is finite. Errors name the file and what is wrong.
 pub fn load_agent(path: &Path) -> Result<(QNet, Vec<u32>, Meta), Error> {
     let (t, meta) = read_safetensors(path)?;
-    let get = |k: &str| t.get(k).ok_or_else(|| Error::Config(format!("{}: no tensor '{k}'", path.display())));
-    let (s1, w1) = get("w1")?;
-    let (s2, w2) = get("w2")?;
-    let (hidden, n1) = (s1[0], s1[1]);
+    let bad = |m: String| Error::Config(format!("{}: {m}", path.display()));
+    match meta.get(CHECKSUM_KEY) {
+        None => return Err(bad("no checksum in its metadata (not written by this ftma, or edited); refusing to load it".into())),
+        Some(stored) => {
+            let computed = checksum(&t, &meta);
+            if *stored != computed {
+                return Err(bad(format!(
+                    "checksum mismatch (stored {stored}, computed {computed}): the file was changed after it was written"
+                )));
+            }
+        }
+    }
+    let get = |k: &str| t.get(k).ok_or_else(|| bad(format!("no tensor '{k}'")));
+    let (s1, _) = get("w1")?;
+    let (s2, _) = get("w2")?;
+    let (&[hidden, n1], &[outputs, nh]) = (&s1[..], &s2[..]) else {
+        return Err(bad(format!("tensor shapes w1 {s1:?}, w2 {s2:?} are not matrices")));
+    };
+    if n1 == 0 || nh != hidden + 1 {
+        return Err(bad(format!("tensor shapes w1 {s1:?} and w2 {s2:?} do not fit one network")));
+    }
+    let sized = |k: &str, n: usize| -> Result<&Vec<f32>, Error> {
+        let (_, v) = get(k)?;
+        if v.len() != n {
+            return Err(bad(format!("tensor '{k}' has {} values, the network needs {n}", v.len())));
+        }
+        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            return Err(bad(format!("tensor '{k}' holds a non-finite value ({}) at index {i}", v[i])));
+        }
+        Ok(v)
+    };
     let net = QNet {
         inputs: n1 - 1,
         hidden,
-        outputs: s2[0],
+        outputs,
         output_bias: meta.get("output_bias").map(|v| v == "true").unwrap_or(true),
-        w1: w1.clone(),
-        mask: get("mask")?.1.iter().map(|v| *v != 0.0).collect(),
-        w2: w2.clone(),
-        v1: get("v1")?.1.clone(),
-        v2: get("v2")?.1.clone(),
+        w1: sized("w1", hidden * n1)?.clone(),
+        mask: sized("mask", hidden * n1)?.iter().map(|v| *v != 0.0).collect(),
+        w2: sized("w2", outputs * nh)?.clone(),
+        v1: sized("v1", hidden * n1)?.clone(),
+        v2: sized("v2", outputs * nh)?.clone(),
     };
-    let ages = get("ages")?.1.iter().map(|a| *a as u32).collect();
+    let ages = sized("ages", hidden)?.iter().map(|a| *a as u32).collect();
     Ok((net, ages, meta))
 }
 
@@ -143,5 +219,24 @@ mod tests {
         let bytes = std::fs::read(&p).unwrap();
         let n = u64::from_le_bytes(bytes[..8].try_into().unwrap());
         assert_eq!(n % 8, 0);
+        // A changed byte, a NaN weight (with a matching checksum) and a missing checksum are
+        // refused, naming the file and what is wrong.
+        let mut flipped = bytes.clone();
+        let last = flipped.len() - 1;
+        flipped[last] ^= 0x01;
+        std::fs::write(&p, &flipped).unwrap();
+        let e = load_agent(&p).unwrap_err().to_string();
+        assert!(e.contains("a.safetensors") && e.contains("checksum mismatch"), "{e}");
+        let (mut t, m) = read_safetensors(&{
+            std::fs::write(&p, &bytes).unwrap();
+            p.clone()
+        })
+        .unwrap();
+        t.get_mut("w2").unwrap().1[3] = f32::NAN;
+        write_safetensors(&p, &t, &m).unwrap();
+        let e = load_agent(&p).unwrap_err().to_string();
+        assert!(e.contains("a.safetensors") && e.contains("'w2'") && e.contains("non-finite"), "{e}");
+        assert_eq!(meta["hidden"], "20");
+        std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -29,6 +29,8 @@ pub fn save_checkpoints(dir: &Path, setup: &Setup, agents: &[Agent]) -> Result<(
             ("agent".to_string(), a.index.to_string()),
             ("trials".to_string(), a.trials_done.to_string()),
             ("format".to_string(), "ftma-qnet-1".to_string()),
+            ("aircraft".to_string(), setup.cfg.aircraft.name.clone()),
+            ("tableau".to_string(), setup.world.tableau.len().to_string()),
         ]);
         checkpoint::save_agent(&base.with_extension("safetensors"), &a.net, &a.ages, &meta)?;
         let side = serde_json::json!({

@@ -137,6 +137,153 @@ fn fly_refuses_an_existing_out_file_unless_overwrite() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// Edits a safetensors file's metadata entry `key` with `edit` (the checksum left as it was).
+fn edit_meta(path: &Path, key: &str, edit: impl Fn(&str) -> String) {
+    let bytes = std::fs::read(path).unwrap();
+    let n = u64::from_le_bytes(bytes[..8].try_into().unwrap()) as usize;
+    let mut header: serde_json::Value = serde_json::from_slice(&bytes[8..8 + n]).unwrap();
+    let old = header["__metadata__"][key].as_str().unwrap().to_string();
+    header["__metadata__"][key] = edit(&old).into();
+    let mut h = serde_json::to_vec(&header).unwrap();
+    while !h.len().is_multiple_of(8) {
+        h.push(b' ');
+    }
+    let mut out = (h.len() as u64).to_le_bytes().to_vec();
+    out.extend_from_slice(&h);
+    out.extend_from_slice(&bytes[8 + n..]);
+    std::fs::write(path, out).unwrap();
+}
+
+/// Sets weight `index` of tensor `name` to NaN, written back with a matching checksum.
+fn nan_weight(path: &Path, name: &str, index: usize) {
+    use ftma::train::checkpoint::{read_safetensors, write_safetensors};
+    let (mut t, m) = read_safetensors(path).unwrap();
+    t.get_mut(name).unwrap().1[index] = f32::NAN;
+    write_safetensors(path, &t, &m).unwrap();
+}
+
+/// A way to tamper with a state file.
+type Tamper = Box<dyn Fn(&Path)>;
+
+/// Flips one bit of the last tensor byte.
+fn flip_last_byte(path: &Path) {
+    let mut bytes = std::fs::read(path).unwrap();
+    let last = bytes.len() - 1;
+    bytes[last] ^= 0x10;
+    std::fs::write(path, bytes).unwrap();
+}
+
+#[test]
+fn tampered_or_nan_sweep_state_is_named_and_the_member_starts_afresh() {
+    if common::jsbsim_root_or_skip("tampered_or_nan_sweep_state_is_named_and_the_member_starts_afresh").is_none() {
+        return;
+    }
+    let d = tmp("state");
+    let s = lambda_sweep(&d, 3000, 1, "0.5");
+    let out = d.join("out");
+    // Each run stops after a second with the member's state saved (exit 75).
+    let stop = |what: &str| -> (serde_json::Value, String) {
+        let (code, stdout, stderr) =
+            text(&sweep_cmd(&s, &out, &["--json", "--time-budget", "2s", "--checkpoint-every", "0"]).output().unwrap());
+        assert_eq!(code, 75, "{what}: {stderr}");
+        (serde_json::from_str(&stdout).unwrap(), stderr)
+    };
+    let (first, _) = stop("first run");
+    assert_eq!(first["resumed"], 0);
+    let state = || -> PathBuf {
+        let (id, _) = member_files(&out, "member.json").remove(0);
+        out.join("members").join(id).join("state.safetensors")
+    };
+    assert!(state().is_file(), "state saved");
+    // An untouched state resumes.
+    let (again, stderr) = stop("untouched");
+    assert_eq!(again["resumed"], 1, "{stderr}");
+    let tampers: Vec<(&str, Tamper, &str)> = vec![
+        ("a NaN weight", Box::new(|p| nan_weight(p, "w1", 2)), "non-finite"),
+        ("a changed byte", Box::new(flip_last_byte), "checksum mismatch"),
+        (
+            "an edited trial count",
+            Box::new(|p| edit_meta(p, "trials_done", |n| (n.parse::<u64>().unwrap() + 1).to_string())),
+            "checksum mismatch",
+        ),
+        (
+            "an edited generator",
+            Box::new(|p| {
+                edit_meta(p, "rng", |r| {
+                    let mut v: serde_json::Value = serde_json::from_str(r).unwrap();
+                    v["state"] = (v["state"].as_u64().unwrap() ^ 4).into();
+                    v.to_string()
+                })
+            }),
+            "checksum mismatch",
+        ),
+    ];
+    for (what, tamper, why) in tampers {
+        let p = state();
+        let before = std::fs::read(&p).unwrap();
+        tamper(&p);
+        assert_ne!(std::fs::read(&p).unwrap(), before, "{what}: the file changed");
+        let (report, stderr) = stop(what);
+        assert_eq!(report["resumed"], 0, "{what}: not resumed from garbage: {stderr}");
+        assert!(stderr.contains("state.safetensors") && stderr.contains(why) && stderr.contains("afresh"), "{what}: {stderr}");
+        let (_, meta) = member_files(&out, "meta.json").remove(0);
+        let meta: serde_json::Value = serde_json::from_str(&meta).unwrap();
+        assert!(meta["resumed_from_trial"].is_null(), "{what}: {meta}");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn eval_refuses_foreign_tampered_or_nan_checkpoints() {
+    if common::jsbsim_root_or_skip("eval_refuses_foreign_tampered_or_nan_checkpoints").is_none() {
+        return;
+    }
+    let d = tmp("eval");
+    let run_dir = d.join("run");
+    let (code, _, stderr) = run(&["train", "--config", &smoke(), "--out", run_dir.to_str().unwrap(), "--quiet", "--backend", "cpu"]);
+    assert_eq!(code, 0, "{stderr}");
+    let ck = run_dir.join("checkpoints");
+    let eval = |p: &Path| run(&["eval", "--checkpoint", p.to_str().unwrap(), "--trials", "1", "--backend", "cpu", "--json"]);
+    let (code, _, stderr) = eval(&ck.join("agent000.safetensors"));
+    assert_eq!(code, 0, "a checkpoint and its own sidecar evaluate: {stderr}");
+    let (_, meta) = ftma::train::checkpoint::read_safetensors(&ck.join("agent000.safetensors")).unwrap();
+    for k in ["aircraft", "inputs", "hidden", "outputs", "tableau", "checksum"] {
+        assert!(meta.contains_key(k), "identity key {k} in {meta:?}");
+    }
+    // A copy of agent 0's weights under `name`, beside `sidecar` (edited by `edit`).
+    let case = |name: &str, sidecar: &str, edit: &dyn Fn(String) -> String| -> PathBuf {
+        let p = d.join(format!("{name}.safetensors"));
+        std::fs::copy(ck.join("agent000.safetensors"), &p).unwrap();
+        std::fs::write(p.with_extension("json"), edit(std::fs::read_to_string(ck.join(sidecar)).unwrap())).unwrap();
+        p
+    };
+    let same = |t: String| t;
+    let swapped = case("swapped", "agent001.json", &same);
+    let nan = case("nan", "agent000.json", &same);
+    nan_weight(&nan, "w2", 0);
+    let flipped = case("flipped", "agent000.json", &same);
+    flip_last_byte(&flipped);
+    let hidden = case("hidden", "agent000.json", &|t| {
+        let mut v: serde_json::Value = serde_json::from_str(&t).unwrap();
+        let h = v["config"]["network"]["hidden"].as_u64().unwrap();
+        v["config"]["network"]["hidden"] = (h + 1).into();
+        v.to_string()
+    });
+    let aircraft = case("aircraft", "agent000.json", &|t| {
+        let mut v: serde_json::Value = serde_json::from_str(&t).unwrap();
+        v["config"]["aircraft"]["name"] = "configs/aircraft/f106/f106.xml".into();
+        v["aircraft"] = "configs/aircraft/f106/f106.xml".into();
+        v.to_string()
+    });
+    for (p, why) in [(swapped, "agent"), (nan, "non-finite"), (flipped, "checksum mismatch"), (hidden, "hidden"), (aircraft, "aircraft")] {
+        let (code, _, stderr) = eval(&p);
+        let name = p.file_name().unwrap().to_string_lossy().to_string();
+        assert_eq!(code, 3, "{name}: refused (exit 3): {stderr}");
+        assert!(stderr.contains(&name) && stderr.contains(why), "{name}: names the checkpoint and '{why}': {stderr}");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 #[test]
 fn a_plan_over_the_member_cap_is_refused_before_it_is_expanded() {
     let d = tmp("cap");
