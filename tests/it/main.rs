@@ -13,6 +13,7 @@ mod gpu_parity;
 mod gpu_train;
 mod hostile_bounds;
 mod hostile_parse;
+mod hostile_sweep;
 mod jsbsim_match;
 mod layers;
 mod plot;
