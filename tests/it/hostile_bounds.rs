@@ -174,7 +174,8 @@ fn a_diverging_fly_exits_8_and_keeps_its_csv() {
     assert!(csv.starts_with("t,position/h-sl-ft"), "{csv}");
     assert!(csv.lines().count() > 2 && csv.contains("NaN"), "{csv}");
     // The healthy toy flies and exits 0.
-    let (c, err) = run(&["fly", "--aircraft", &toy(), "--duration", "1", "--backend", "cpu", "--out", out.to_str().unwrap()]);
+    let (c, err) =
+        run(&["fly", "--aircraft", &toy(), "--duration", "1", "--backend", "cpu", "--out", out.to_str().unwrap(), "--overwrite"]);
     assert_eq!(c, 0, "{err}");
     let _ = std::fs::remove_file(&out);
 }
