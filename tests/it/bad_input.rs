@@ -9,20 +9,9 @@ const FTMA: &str = env!("CARGO_BIN_EXE_ftma");
 
 /// A copy of the toy aircraft in a fresh directory, with `edit` applied to its main file.
 fn toy_copy(name: &str, edit: impl Fn(String) -> String) -> PathBuf {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/toy");
     let dir = std::env::temp_dir().join(format!("ftma-bad-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    for sub in ["Engines", "Systems"] {
-        std::fs::create_dir_all(dir.join(sub)).unwrap();
-        for f in std::fs::read_dir(src.join(sub)).unwrap() {
-            let f = f.unwrap();
-            std::fs::copy(f.path(), dir.join(sub).join(f.file_name())).unwrap();
-        }
-    }
-    let text = std::fs::read_to_string(src.join("toy.xml")).unwrap();
-    let file = dir.join("toy.xml");
-    std::fs::write(&file, edit(text)).unwrap();
-    file
+    crate::common::copy_toy(&dir, edit)
 }
 
 fn run(args: &[&str]) -> (i32, String) {

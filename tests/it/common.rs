@@ -83,3 +83,20 @@ pub fn angle_diff_deg(a: f64, b: f64) -> f64 {
 /// Flight-dynamics tolerances of the issue (property, tolerance).
 pub const FLY_TOL: &[(&str, f64)] =
     &[("position/h-sl-ft", 5.0), ("velocities/mach", 0.002), ("aero/alpha-deg", 0.1), ("attitude/theta-deg", 0.1)];
+
+/// Copies the toy aircraft (tests/data/toy) into `dir` with `edit` applied to its main file;
+/// returns the copy's toy.xml.
+pub fn copy_toy(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
+    let src = repo().join("tests/data/toy");
+    for sub in ["Engines", "Systems"] {
+        std::fs::create_dir_all(dir.join(sub)).unwrap();
+        for f in std::fs::read_dir(src.join(sub)).unwrap() {
+            let f = f.unwrap();
+            std::fs::copy(f.path(), dir.join(sub).join(f.file_name())).unwrap();
+        }
+    }
+    let text = std::fs::read_to_string(src.join("toy.xml")).unwrap();
+    let file = dir.join("toy.xml");
+    std::fs::write(&file, edit(text)).unwrap();
+    file
+}

@@ -135,20 +135,12 @@ fn altitudes_outside_the_standard_atmosphere_are_refused() {
 
 /// The toy aircraft with a pitch inertia so small that the first frames overflow.
 fn diverging_toy() -> PathBuf {
-    let src = common::repo().join("tests/data/toy");
-    let dir = tmp("diverging-toy");
-    for sub in ["Engines", "Systems"] {
-        std::fs::create_dir_all(dir.join(sub)).unwrap();
-        for f in std::fs::read_dir(src.join(sub)).unwrap() {
-            let f = f.unwrap();
-            std::fs::copy(f.path(), dir.join(sub).join(f.file_name())).unwrap();
-        }
-    }
-    let text = std::fs::read_to_string(src.join("toy.xml")).unwrap();
-    let edited = text.replace("<iyy unit=\"SLUG*FT2\"> 20000 </iyy>", "<iyy unit=\"SLUG*FT2\"> 1e-30 </iyy>");
-    assert_ne!(text, edited);
-    std::fs::write(dir.join("toy.xml"), edited).unwrap();
-    dir.join("toy.xml")
+    let edit = |text: String| {
+        let edited = text.replace("<iyy unit=\"SLUG*FT2\"> 20000 </iyy>", "<iyy unit=\"SLUG*FT2\"> 1e-30 </iyy>");
+        assert_ne!(text, edited);
+        edited
+    };
+    common::copy_toy(&tmp("diverging-toy"), edit)
 }
 
 #[test]

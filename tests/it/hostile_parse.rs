@@ -14,21 +14,9 @@ const FTMA: &str = env!("CARGO_BIN_EXE_ftma");
 /// A copy of the toy aircraft in a fresh directory `<tmp>/ftma-hostile-NAME-PID/ac`, with
 /// `edit` applied to its main file.
 fn toy_copy(name: &str, edit: impl Fn(String) -> String) -> PathBuf {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/toy");
     let top = std::env::temp_dir().join(format!("ftma-hostile-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&top);
-    let dir = top.join("ac");
-    for sub in ["Engines", "Systems"] {
-        std::fs::create_dir_all(dir.join(sub)).unwrap();
-        for f in std::fs::read_dir(src.join(sub)).unwrap() {
-            let f = f.unwrap();
-            std::fs::copy(f.path(), dir.join(sub).join(f.file_name())).unwrap();
-        }
-    }
-    let text = std::fs::read_to_string(src.join("toy.xml")).unwrap();
-    let file = dir.join("toy.xml");
-    std::fs::write(&file, edit(text)).unwrap();
-    file
+    crate::common::copy_toy(&top.join("ac"), edit)
 }
 
 /// Runs ftma under a 1 GiB address-space limit: (exit code, -1 for a signal; stderr).
