@@ -503,6 +503,20 @@ def write_md(path: str, meta: dict, results: list[dict]) -> None:
 # --------------------------------------------------------------------------
 
 
+def portable(v, root: str, python: str):
+    """`v` with the JSBSim root written as `$JSBSIM_ROOT` and the Python path as its file name,
+    in every string (recursively through lists and dicts)."""
+    if isinstance(v, str):
+        if v == python:
+            return os.path.basename(python)
+        return v.replace(root.rstrip(os.sep), "$JSBSIM_ROOT") if root else v
+    if isinstance(v, list):
+        return [portable(x, root, python) for x in v]
+    if isinstance(v, dict):
+        return {k: portable(x, root, python) for k, x in v.items()}
+    return v
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--ftma", default=os.path.join(REPO, "target", "release", "ftma"))
@@ -571,6 +585,9 @@ def main() -> int:
                                                            "ftma_version": fv, "git_head": meta["git_head"]}]
         meta = {**old.get("meta", meta), "reruns": reruns}
 
+    # Committed files hold no path of this machine: the JSBSim root and the Python that
+    # found it are written as placeholders.
+    meta, results = portable(meta, root, a.python), portable(results, root, a.python)
     os.makedirs(os.path.dirname(os.path.abspath(a.out_json)), exist_ok=True)
     with open(a.out_json, "w", encoding="utf-8") as f:
         json.dump({"meta": meta, "results": results}, f, indent=1, ensure_ascii=False, allow_nan=False)
