@@ -100,3 +100,14 @@ pub fn copy_toy(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
     std::fs::write(&file, edit(text)).unwrap();
     file
 }
+
+/// (member id, the contents of its `file`), sorted by id.
+pub fn member_files(out: &Path, file: &str) -> Vec<(String, String)> {
+    let Ok(dir) = std::fs::read_dir(out.join("members")) else { return vec![] };
+    let mut v: Vec<(String, String)> = dir
+        .filter_map(|e| e.ok())
+        .map(|e| (e.file_name().to_string_lossy().to_string(), std::fs::read_to_string(e.path().join(file)).unwrap_or_default()))
+        .collect();
+    v.sort();
+    v
+}

@@ -3,6 +3,7 @@
 //! beside another agent's sidecar, and plans too large to expand.
 
 use crate::common;
+use crate::common::member_files;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -48,17 +49,6 @@ fn sweep_cmd(spec: &Path, out: &Path, extra: &[&str]) -> Command {
         .stdout(Stdio::piped())
         .stderr(Stdio::piped());
     c
-}
-
-/// (member id, the contents of its `file`), sorted by id.
-fn member_files(out: &Path, file: &str) -> Vec<(String, String)> {
-    let Ok(dir) = std::fs::read_dir(out.join("members")) else { return vec![] };
-    let mut v: Vec<(String, String)> = dir
-        .filter_map(|e| e.ok())
-        .map(|e| (e.file_name().to_string_lossy().to_string(), std::fs::read_to_string(e.path().join(file)).unwrap_or_default()))
-        .collect();
-    v.sort();
-    v
 }
 
 #[test]

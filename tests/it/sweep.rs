@@ -3,6 +3,7 @@
 //! and rerun ending with the results of an uninterrupted run.
 
 use crate::common;
+use crate::common::member_files;
 
 use ftma::sweep::plan::Plan;
 use ftma::sweep::shard::{self, Shard};
@@ -377,16 +378,6 @@ fn sweep_run(spec: &Path, out: &Path, extra: &[&str]) -> std::process::Child {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap()
-}
-
-fn member_files(out: &Path, file: &str) -> Vec<(String, String)> {
-    let Ok(dir) = std::fs::read_dir(out.join("members")) else { return vec![] };
-    let mut v: Vec<(String, String)> = dir
-        .filter_map(|e| e.ok())
-        .map(|e| (e.file_name().to_string_lossy().to_string(), std::fs::read_to_string(e.path().join(file)).unwrap_or_default()))
-        .collect();
-    v.sort();
-    v
 }
 
 #[test]
