@@ -176,8 +176,9 @@ pub struct ExternalForce {
     pub magnitude: Slot,
 }
 
-/// Reference geometry from `<metrics>` (ft, ft²; locations in structural inches).
-#[derive(Debug, Clone, PartialEq)]
+/// Reference geometry from `<metrics>` (ft, ft²; locations in structural inches; all zero
+/// by default, as when an aircraft has no `<metrics>`).
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Metrics {
     pub wing_area: f64,
     pub wing_span: f64,

@@ -89,19 +89,7 @@ pub struct AeroAst {
 
 /// Parses `<metrics>`.
 pub fn parse_metrics(c: &mut Ctx, n: roxmltree::Node) -> Metrics {
-    let mut m = Metrics {
-        wing_area: 0.0,
-        wing_span: 0.0,
-        chord: 0.0,
-        wing_incidence: 0.0,
-        htail_area: 0.0,
-        htail_arm: 0.0,
-        vtail_area: 0.0,
-        vtail_arm: 0.0,
-        aero_rp: [0.0; 3],
-        eyepoint: [0.0; 3],
-        vrp: [0.0; 3],
-    };
+    let mut m = Metrics::default();
     for e in xml::elements(n) {
         let tag = e.tag_name().name();
         let v = |c: &mut Ctx, du: &str, tu: &str| xml::number_in(c, e, du, tu).unwrap_or(0.0);

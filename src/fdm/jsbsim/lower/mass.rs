@@ -10,19 +10,7 @@ use crate::fdm::props::b;
 
 /// The metrics (zero when absent), written into the built-in metric slots.
 pub(super) fn define_metrics(bld: &mut Builder, parts: &Parts) -> Metrics {
-    let metrics = parts.metrics.clone().unwrap_or(Metrics {
-        wing_area: 0.0,
-        wing_span: 0.0,
-        chord: 0.0,
-        wing_incidence: 0.0,
-        htail_area: 0.0,
-        htail_arm: 0.0,
-        vtail_area: 0.0,
-        vtail_arm: 0.0,
-        aero_rp: [0.0; 3],
-        eyepoint: [0.0; 3],
-        vrp: [0.0; 3],
-    });
+    let metrics = parts.metrics.clone().unwrap_or_default();
     set_metric_slots(bld, &metrics);
     metrics
 }
