@@ -45,7 +45,7 @@ struct AgentParams {
     epsilon: f32,
     eval_epsilon: f32,
     explore_hold: u32,
-    _pad: u32,
+    layer_norm: u32,
 }
 
 struct RollState {

@@ -52,7 +52,9 @@ fn potential(s: CostState) -> f32 {
     }
     let e = s.h_ft + s.vt_fps * s.vt_fps / (2.0 * gg);
     let e_target = TASK_TARGET_H + (TASK_TARGET_M * a) * (TASK_TARGET_M * a) / (2.0 * gg);
-    let dh = (s.h_ft - TASK_TARGET_H) / COST_H_TOL;
-    let de = (e - e_target) / COST_H_TOL;
+    // Predicted COST_SHAPING_TAU ahead from the altitude and energy rates (ḣ + V a Ṁ / g).
+    let e_dot = s.hdot_fps + s.vt_fps * a * s.mach_dot / gg;
+    let dh = (s.h_ft + COST_SHAPING_TAU * s.hdot_fps - TASK_TARGET_H) / COST_H_TOL;
+    let de = (e + COST_SHAPING_TAU * e_dot - e_target) / COST_H_TOL;
     return -COST_SHAPING_W * (abs(dh) + abs(de));
 }

@@ -34,6 +34,10 @@ pub struct QNet {
     pub outputs: usize,
     /// Whether outputs have a bias weight.
     pub output_bias: bool,
+    /// Whether the hidden pre-activations are layer-normalised (zero mean, unit variance
+    /// across the hidden nodes, no learned gain) before the bipolar sigmoid (PQN, Gallici et
+    /// al. 2025; default: false, the paper's network).
+    pub layer_norm: bool,
     /// Input weights, row per hidden node, `inputs + 1` columns (last: the −1 input).
     pub w1: Vec<f32>,
     /// Connectivity, same shape as `w1`; a masked weight is held at 0.
@@ -62,6 +66,7 @@ impl QNet {
             hidden,
             outputs,
             output_bias,
+            layer_norm: false,
             w1: vec![0.0; hidden * n1],
             mask: vec![false; hidden * n1],
             w2: vec![0.0; outputs * (hidden + 1)],
@@ -108,18 +113,30 @@ impl QNet {
 
     /// Forward pass on scaled inputs `x` (length `inputs`).
     pub fn forward(&self, x: &[f32]) -> Forward {
-        let n1 = self.inputs + 1;
-        let mut hidden = vec![0.0f32; self.hidden];
-        for (j, h) in hidden.iter_mut().enumerate() {
-            let row = &self.w1[j * n1..(j + 1) * n1];
-            let mut s = -row[self.inputs];
-            for i in 0..self.inputs {
-                s += row[i] * x[i];
-            }
-            *h = bipolar(s);
+        let mut hidden = self.pre_activations(x);
+        if self.layer_norm {
+            normalise(&mut hidden);
+        }
+        for h in hidden.iter_mut() {
+            *h = bipolar(*h);
         }
         let q = self.output(&hidden);
         Forward { hidden, q }
+    }
+
+    /// The hidden nodes' weighted input sums (before any normalisation and the sigmoid).
+    pub fn pre_activations(&self, x: &[f32]) -> Vec<f32> {
+        let n1 = self.inputs + 1;
+        (0..self.hidden)
+            .map(|j| {
+                let row = &self.w1[j * n1..(j + 1) * n1];
+                let mut s = -row[self.inputs];
+                for i in 0..self.inputs {
+                    s += row[i] * x[i];
+                }
+                s
+            })
+            .collect()
     }
 
     /// Outputs from hidden activations.
@@ -221,6 +238,22 @@ impl QNet {
             })
             .collect()
     }
+}
+
+/// The variance floor of [`normalise`].
+pub const LAYER_NORM_EPS: f32 = 1e-5;
+
+/// Layer normalisation in place: `(s − mean) / sqrt(var + eps)` over the values; returns
+/// `1 / sqrt(var + eps)` (the backward pass needs it).
+pub fn normalise(s: &mut [f32]) -> f32 {
+    let n = s.len().max(1) as f32;
+    let mean = s.iter().sum::<f32>() / n;
+    let var = s.iter().map(|v| (v - mean) * (v - mean)).sum::<f32>() / n;
+    let inv = 1.0 / (var + LAYER_NORM_EPS).sqrt();
+    for v in s.iter_mut() {
+        *v = (*v - mean) * inv;
+    }
+    inv
 }
 
 /// A random connectivity over `n` inputs (probability `p` each, at least one).

@@ -59,6 +59,9 @@ pub struct NetworkConfig {
     /// Initial output bias of the no-op action over the others (reward units; default: 0).
     /// A small positive value makes a new agent hold trim until it learns otherwise.
     pub init_noop_bias: f64,
+    /// Layer-normalise the hidden pre-activations (PQN's stabiliser; needs
+    /// `learning.algorithm = "pqn"`; default: false).
+    pub layer_norm: bool,
 }
 
 impl Default for NetworkConfig {
@@ -72,6 +75,7 @@ impl Default for NetworkConfig {
             momentum_across_trials: true,
             targets: Targets::Frozen,
             init_noop_bias: 0.0,
+            layer_norm: false,
         }
     }
 }
@@ -80,7 +84,7 @@ impl Default for NetworkConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LearningConfig {
-    /// How the weights learn: "qlambda" or "es" (default: qlambda); see [`Algorithm`].
+    /// How the weights learn: "qlambda", "es" or "pqn" (default: qlambda); see [`Algorithm`].
     pub algorithm: Algorithm,
     /// λ-return: "peng", "watkins" or "sarsa" (default: peng).
     pub method: Method,
@@ -200,4 +204,9 @@ pub enum Algorithm {
     /// Evolution strategies on the same network's weights (settings in `[es]`).
     #[serde(rename = "es")]
     Es,
+    /// From scratch: parallel Q(λ) over each agent's batch of flights, minibatch Adam on a
+    /// (layer-normalised) network, optional dueling, Munchausen and advantage-learning terms
+    /// (settings in `[pqn]`).
+    #[serde(rename = "pqn")]
+    Pqn,
 }

@@ -2,6 +2,7 @@
 //! range checks (serde checks keys and enum values as it reads a file).
 
 use super::es::EsConfig;
+use super::pqn::PqnConfig;
 use super::sections::{AircraftConfig, Algorithm, EvalConfig, LearningConfig, NetworkConfig, PolicyConfig};
 use crate::agent::ga::GaParams;
 use crate::error::Error;
@@ -33,6 +34,8 @@ pub struct TrainConfig {
     pub baseline: crate::task::baselines::PGains,
     /// Evolution-strategy settings (used when `learning.algorithm = "es"`).
     pub es: EsConfig,
+    /// Batch-learner settings (used when `learning.algorithm = "pqn"`).
+    pub pqn: PqnConfig,
 }
 
 /// Which executor runs the trials (`backend`, `--backend`): `auto` takes a hardware GPU when
@@ -75,11 +78,32 @@ impl Default for TrainConfig {
             eval: EvalConfig::default(),
             baseline: crate::task::baselines::PGains::default(),
             es: EsConfig::default(),
+            pqn: PqnConfig::default(),
         }
     }
 }
 
 impl TrainConfig {
+    /// Flights an agent learns from per trial: one for Q(λ); the search's candidates × starts
+    /// for evolution strategies; `pqn.flights` for the batch learner.
+    pub fn flights_per_trial(&self) -> usize {
+        match self.learning.algorithm {
+            Algorithm::QLambda => 1,
+            Algorithm::Es => 2 * self.es.pairs * self.es.starts.max(1),
+            Algorithm::Pqn => self.pqn.flights,
+        }
+    }
+
+    /// Whether training is shown the proportional controller: teacher lessons (Q(λ)) or the
+    /// imitation before a search (ES).
+    pub fn teacher_used(&self) -> bool {
+        match self.learning.algorithm {
+            Algorithm::QLambda => self.learning.teacher_lessons > 0,
+            Algorithm::Es => self.es.imitate_rounds > 0,
+            Algorithm::Pqn => false,
+        }
+    }
+
     /// Checks every value's range; the error names the key. (Negated comparisons reject NaN.)
     #[allow(clippy::neg_cmp_op_on_partial_ord, reason = "a negated comparison also rejects NaN")]
     pub fn validate(&self) -> Result<(), Error> {
@@ -111,6 +135,11 @@ impl TrainConfig {
         if self.learning.algorithm == Algorithm::Es {
             self.es.validate()?;
         }
+        if self.learning.algorithm == Algorithm::Pqn {
+            self.pqn.validate()?;
+        } else if self.network.layer_norm {
+            return bad("network.layer_norm", "a layer-normalised network needs learning.algorithm = \"pqn\" (the per-sample Q(λ) and ES learners train the paper's network)".into());
+        }
         if !(self.policy.stick_step > 0.0 || self.policy.throttle_step > 0.0) {
             return bad("policy.stick_step", "the tableau's steps are all zero: it has no actions".into());
         }
@@ -122,6 +151,9 @@ impl TrainConfig {
             return bad("task.trial_seconds", "must be > 0".into());
         }
         self.validate_task()?;
+        if !(self.cost.shaping_lookahead_s >= 0.0 && self.cost.shaping_lookahead_s.is_finite()) {
+            return bad("cost.shaping_lookahead_s", format!("{} must be a finite number >= 0", self.cost.shaping_lookahead_s));
+        }
         if self.cost.h_tol_ft <= 0.0 || self.cost.m_tol <= 0.0 {
             return bad("cost.h_tol_ft", "tolerances must be > 0".into());
         }

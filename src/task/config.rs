@@ -84,6 +84,11 @@ pub struct CostConfig {
     /// distance to the goal in altitude and energy height (Ng, Harada & Russell 1999; leaves
     /// the optimal policy unchanged) (default: 0, off).
     pub shaping_weight: f64,
+    /// Lookahead τ of the shaping potential (s; default: 0, the distances of the state
+    /// itself): with τ > 0, Φ measures the distances of the state predicted τ ahead from its
+    /// altitude and energy rates, so a control input that turns the rates toward the goal is
+    /// rewarded at once (still potential-based: the optimal policy is unchanged).
+    pub shaping_lookahead_s: f64,
 }
 
 impl Default for CostConfig {
@@ -98,6 +103,7 @@ impl Default for CostConfig {
             integral_gain: 0.05,
             waypoint_seconds: 60.0,
             shaping_weight: 0.0,
+            shaping_lookahead_s: 0.0,
         }
     }
 }

@@ -74,7 +74,8 @@ impl Cost {
         }
     }
 
-    /// Shaping potential Φ(s) = −w × normalised distance in altitude and energy height.
+    /// Shaping potential Φ(s) = −w × normalised distance in altitude and energy height (of
+    /// the state predicted `shaping_lookahead_s` ahead from its rates).
     pub fn potential(&self, s: &CostState) -> f64 {
         if self.cfg.shaping_weight == 0.0 {
             return 0.0;
@@ -83,8 +84,11 @@ impl Cost {
         let a = if s.mach > 0.0 { s.vt_fps as f64 / s.mach as f64 } else { 1000.0 };
         let e = s.h_ft as f64 + (s.vt_fps as f64).powi(2) / (2.0 * g);
         let e_target = self.target_h + (self.target_m * a).powi(2) / (2.0 * g);
-        let dh = (s.h_ft as f64 - self.target_h) / self.cfg.h_tol_ft;
-        let de = (e - e_target) / self.cfg.h_tol_ft;
+        // Energy-height rate: ḣ + V V̇ / g, with V̇ = a Ṁ.
+        let tau = self.cfg.shaping_lookahead_s;
+        let e_dot = s.hdot_fps as f64 + s.vt_fps as f64 * a * s.mach_dot as f64 / g;
+        let dh = (s.h_ft as f64 + tau * s.hdot_fps as f64 - self.target_h) / self.cfg.h_tol_ft;
+        let de = (e + tau * e_dot - e_target) / self.cfg.h_tol_ft;
         -self.cfg.shaping_weight * (dh.abs() + de.abs())
     }
 

@@ -3,7 +3,9 @@
 //! task), and the read-only view an executor flies it by.
 
 use crate::agent::network::QNet;
+use crate::agent::pqn::PqnState;
 use crate::backend::{NetPilot, Pilots};
+use crate::config::Algorithm;
 use crate::config::TrainConfig;
 use crate::rng::Pcg32;
 use crate::task::actions::noop_index;
@@ -27,6 +29,8 @@ pub struct Agent {
     pub rng: Pcg32,
     pub trials_done: usize,
     pub q_positive_alarms: usize,
+    /// The batch learner's state (`learning.algorithm = "pqn"`; none otherwise).
+    pub pqn: Option<PqnState>,
 }
 
 impl Agent {
@@ -43,8 +47,11 @@ impl Agent {
         if let (Some(k), true) = (noop_index(&setup.world.tableau), c.output_bias) {
             net.w2[k * (c.hidden + 1) + c.hidden] += c.init_noop_bias as f32;
         }
+        net.layer_norm = c.layer_norm;
+        let pqn = (cfg.learning.algorithm == Algorithm::Pqn)
+            .then(|| PqnState::new(&net, cfg.pqn.dueling.then_some(cfg.pqn.advantage_scale as f32)));
         let (reward_scale, terminal_value) = scales(&cfg);
-        Agent { index, ages: vec![0; c.hidden], net, rng, trials_done: 0, q_positive_alarms: 0, reward_scale, terminal_value, cfg }
+        Agent { index, ages: vec![0; c.hidden], net, rng, trials_done: 0, q_positive_alarms: 0, reward_scale, terminal_value, cfg, pqn }
     }
 }
 

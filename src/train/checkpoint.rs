@@ -139,6 +139,9 @@ pub fn save_agent(path: &Path, net: &QNet, ages: &[u32], meta: &BTreeMap<String,
     t.insert("ages".into(), (vec![net.hidden], ages.iter().map(|a| *a as f32).collect()));
     let mut meta = meta.clone();
     meta.insert("output_bias".into(), net.output_bias.to_string());
+    if net.layer_norm {
+        meta.insert("layer_norm".into(), "true".into());
+    }
     // The network's identity, for a reader to check against its configuration.
     meta.insert("inputs".into(), net.inputs.to_string());
     meta.insert("hidden".into(), net.hidden.to_string());
@@ -187,6 +190,7 @@ pub fn load_agent(path: &Path) -> Result<(QNet, Vec<u32>, Meta), Error> {
         hidden,
         outputs,
         output_bias: meta.get("output_bias").map(|v| v == "true").unwrap_or(true),
+        layer_norm: meta.get("layer_norm").is_some_and(|v| v == "true"),
         w1: sized("w1", hidden * n1)?.clone(),
         mask: sized("mask", hidden * n1)?.iter().map(|v| *v != 0.0).collect(),
         w2: sized("w2", outputs * nh)?.clone(),

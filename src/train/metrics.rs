@@ -113,4 +113,13 @@ pub struct Summary {
     pub q_positive_alarms: usize,
     pub reward_scale: f64,
     pub terminal_value: f64,
+    /// The evaluation's and the proportional controller's mean return without the shaping
+    /// term (the task's own cost; equal to the returns above when shaping is off).
+    pub eval_task_return_mean: f64,
+    pub baseline_pcontrol_task_return: f64,
+    /// Training flights each agent learned from (trials × flights per trial).
+    pub training_flights_per_agent: usize,
+    /// Whether training was shown the proportional controller anywhere (teacher lessons, or
+    /// the imitation that starts an evolution-strategy search).
+    pub teacher_used: bool,
 }

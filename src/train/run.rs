@@ -117,11 +117,37 @@ pub fn evaluate_and_summarise(
         q_positive_alarms: agents.iter().map(|a| a.q_positive_alarms).sum(),
         reward_scale: setup.reward_scale,
         terminal_value: setup.terminal_value,
+        eval_task_return_mean: mean(
+            &eval_eps.iter().zip(&eval_rows).map(|(e, m)| task_return(&agent_scales(agents, m.agent), e)).collect::<Vec<_>>(),
+        ),
+        baseline_pcontrol_task_return: mean(&p_eps.iter().map(|e| task_return(&setup.scales(), e)).collect::<Vec<_>>()),
+        training_flights_per_agent: cfg.trials * cfg.flights_per_trial(),
+        teacher_used: cfg.teacher_used(),
     };
     let mut all = eval_rows;
     all.extend(noop_rows);
     all.extend(p_rows);
     Ok((summary, all))
+}
+
+/// The scales of the agent with index `index` (the first agent's if none has it).
+fn agent_scales(agents: &[Agent], index: usize) -> crate::train::returns::Scales {
+    agents.iter().find(|a| a.index == index).unwrap_or(&agents[0]).scales()
+}
+
+/// A flight's discounted return without the shaping term: Σ γ^t (−scale × cost), plus γ^T
+/// × the terminal value after a crash or departure.
+pub fn task_return(sc: &crate::train::returns::Scales, ep: &crate::backend::Episode) -> f64 {
+    let mut g = 0.0;
+    let mut disc = 1.0;
+    for s in &ep.steps {
+        g -= disc * sc.reward_scale * s.cost;
+        disc *= sc.gamma;
+    }
+    if ep.end.terminal() {
+        g += disc * sc.terminal_value;
+    }
+    g
 }
 
 /// What a run reports besides its files: messages, progress and TensorBoard scalars.
@@ -217,8 +243,29 @@ fn train_into(
     let mut all_rows = Vec::with_capacity(cfg.trials);
     let mut alarmed = vec![false; agents.len()];
     let dt = setup.world.decision_dt();
+    let pqn = cfg.learning.algorithm == Algorithm::Pqn;
+    let mut batch_log = match (pqn, out) {
+        (true, Some(o)) => Some(std::fs::File::create(o.join("learning.jsonl")).map_err(|e| Error::io(o.join("learning.jsonl"), e))?),
+        _ => None,
+    };
     for trial in 0..cfg.trials {
-        let done = train_trial(&setup, &mut agents, rollout.as_mut(), trial)?;
+        let done = if pqn {
+            let (done, batch) = crate::train::pqn::train_trial(&setup, &mut agents, rollout.as_mut(), trial)?;
+            if let (Some(f), Some(o)) = (batch_log.as_mut(), out) {
+                use std::io::Write;
+                let mut text = String::new();
+                for b in &batch {
+                    let line =
+                        serde_json::to_string(b).map_err(|e| Error::Serialize { what: "learning.jsonl".into(), message: e.to_string() })?;
+                    text.push_str(&line);
+                    text.push('\n');
+                }
+                f.write_all(text.as_bytes()).map_err(|e| Error::io(o.join("learning.jsonl"), e))?;
+            }
+            done
+        } else {
+            train_trial(&setup, &mut agents, rollout.as_mut(), trial)?
+        };
         let (rows, eps) = (done.rows, done.episodes);
         for r in &rows {
             if r.q_positive && !alarmed[r.agent] && !quiet {

@@ -30,6 +30,9 @@ pub struct Setup {
     pub terminal_value: f64,
     /// The (altitude ft, Mach, heading deg) of each start.
     pub start_conditions: Vec<[f64; 3]>,
+    /// The batch learner's training world (`learning.algorithm = "pqn"`): the nominal start
+    /// first, then `pqn.train_starts` perturbed ones drawn apart from the evaluation's.
+    pub train_world: Option<World>,
     /// Teacher flights (the proportional controller from perturbed starts) for lessons.
     pub teacher: Vec<Episode>,
     /// Baseline flights from every start, flown once per pilot and task (see
@@ -89,10 +92,21 @@ impl Setup {
         let starts = start_conditions.iter().map(|c| trimmed_state(&model, &cfg, c[0], c[1], c[2])).collect::<Result<Vec<_>, _>>()?;
         let world = world_of(&cfg, model, starts);
         let (reward_scale, terminal_value) = scales(&cfg);
-        let mut setup =
-            Setup { cfg, world, reward_scale, terminal_value, start_conditions, teacher: vec![], baseline_flights: Default::default() };
+        let mut setup = Setup {
+            cfg,
+            world,
+            reward_scale,
+            terminal_value,
+            start_conditions,
+            train_world: None,
+            teacher: vec![],
+            baseline_flights: Default::default(),
+        };
         if setup.cfg.learning.teacher_lessons > 0 {
             setup.teacher = teacher_flights(&setup)?;
+        }
+        if setup.cfg.learning.algorithm == crate::config::Algorithm::Pqn {
+            setup.train_world = Some(training_world(&setup)?);
         }
         Ok(setup)
     }
@@ -103,6 +117,22 @@ pub fn world_of(cfg: &TrainConfig, model: Arc<Model>, starts: Vec<Vec<f32>>) -> 
     let p = &cfg.policy;
     let tableau = p.tableau.actions(p.stick_step as f32, p.throttle_step as f32);
     World::new(model, starts, &cfg.task, &cfg.cost, &cfg.observation, tableau, cfg.learning.gamma)
+}
+
+/// The batch learner's training world: the nominal start, then `pqn.train_starts` starts
+/// perturbed by the evaluation's spreads with their own random numbers.
+fn training_world(setup: &Setup) -> Result<World, Error> {
+    let cfg = &setup.cfg;
+    let (t, e) = (&cfg.task, &cfg.eval);
+    let mut rng = Pcg32::new(cfg.seed, 0x7a1_57a7);
+    let mut starts = vec![setup.world.starts[0].clone()];
+    for _ in 0..cfg.pqn.train_starts {
+        let alt = t.start_altitude_ft + rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_altitude_ft;
+        let mach = t.start_mach + rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_mach;
+        let heading = rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_heading_deg;
+        starts.push(trimmed_state(&setup.world.model, cfg, alt, mach, heading)?);
+    }
+    Ok(setup.world.with_starts(starts))
 }
 
 /// Flies the teacher (the proportional controller) from perturbed starts.

@@ -98,7 +98,8 @@ pub struct AgentParams {
     pub epsilon: f32,
     pub eval_epsilon: f32,
     pub explore_hold: u32,
-    pub _pad: u32,
+    /// 1 when the hidden pre-activations are layer-normalised (`QNet::layer_norm`).
+    pub layer_norm: u32,
 }
 
 /// One instance's rollout state between dispatches.

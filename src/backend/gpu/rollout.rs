@@ -99,7 +99,7 @@ fn pack_agents(agents: &[NetPilot]) -> (Vec<AgentParams>, Vec<f32>) {
             epsilon: a.epsilon,
             eval_epsilon: a.eval_epsilon,
             explore_hold: a.explore_hold as u32,
-            _pad: 0,
+            layer_norm: q.layer_norm as u32,
         });
     }
     (params, net)

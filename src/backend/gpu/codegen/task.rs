@@ -31,6 +31,7 @@ pub struct TaskSpec {
     pub integral_gain: f32,
     pub waypoint_s: f32,
     pub shaping_weight: f32,
+    pub shaping_tau: f32,
     pub target_h: f32,
     pub target_m: f32,
     pub start_h: f32,
@@ -61,6 +62,7 @@ impl TaskSpec {
             integral_gain: 0.0,
             waypoint_s: 1.0,
             shaping_weight: 0.0,
+            shaping_tau: 0.0,
             target_h: 0.0,
             target_m: 0.0,
             start_h: 0.0,
@@ -104,6 +106,7 @@ impl TaskSpec {
         t.integral_gain = c.integral_gain as f32;
         t.waypoint_s = c.waypoint_seconds as f32;
         t.shaping_weight = c.shaping_weight as f32;
+        t.shaping_tau = c.shaping_lookahead_s as f32;
         let task = &world.task;
         t.target_h = task.target_altitude_ft as f32;
         t.target_m = task.target_mach as f32;
