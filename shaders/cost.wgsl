@@ -56,5 +56,6 @@ fn potential(s: CostState) -> f32 {
     let e_dot = s.hdot_fps + s.vt_fps * a * s.mach_dot / gg;
     let dh = (s.h_ft + COST_SHAPING_TAU * s.hdot_fps - TASK_TARGET_H) / COST_H_TOL;
     let de = (e + COST_SHAPING_TAU * e_dot - e_target) / COST_H_TOL;
-    return -COST_SHAPING_W * (abs(dh) + abs(de));
+    let dm = (s.mach + COST_SHAPING_TAU * s.mach_dot - TASK_TARGET_M) / COST_M_TOL;
+    return -COST_SHAPING_W * (abs(dh) + abs(de) + COST_SHAPING_MACH_W * abs(dm));
 }

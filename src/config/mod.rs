@@ -9,6 +9,7 @@ pub mod es;
 pub mod layers;
 pub mod memory;
 pub mod params_json;
+pub mod pbt;
 pub mod pqn;
 pub mod provenance;
 mod sections;
@@ -16,6 +17,7 @@ mod train_config;
 
 pub use es::{EsConfig, EsFitness};
 pub use layers::{Layers, DEFAULT_CONFIG};
+pub use pbt::PbtConfig;
 pub use pqn::PqnConfig;
 pub use sections::{AircraftConfig, Algorithm, EvalConfig, LearningConfig, NetworkConfig, PolicyConfig, Targets};
 pub use train_config::{BackendChoice, TrainConfig};

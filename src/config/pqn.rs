@@ -26,6 +26,9 @@ pub struct PqnConfig {
     pub minibatch: usize,
     /// Adam step size (default: 3e-4).
     pub learning_rate: f64,
+    /// The step size falls linearly to this fraction of `learning_rate` by the last trial
+    /// (PQN anneals to 0; default: 1.0, constant).
+    pub learning_rate_end_fraction: f64,
     /// Global gradient-norm clip per step (default: 10; 0 = off).
     pub max_grad_norm: f64,
     /// ε of the exploring flights: from `epsilon_start` down to `epsilon_end` linearly over
@@ -56,6 +59,7 @@ impl Default for PqnConfig {
             epochs: 2,
             minibatch: 512,
             learning_rate: 3e-4,
+            learning_rate_end_fraction: 1.0,
             max_grad_norm: 10.0,
             epsilon_start: 1.0,
             epsilon_end: 0.05,
@@ -86,6 +90,7 @@ impl PqnConfig {
             return bad("learning_rate", format!("{} must be > 0", self.learning_rate));
         }
         for (key, v) in [
+            ("learning_rate_end_fraction", self.learning_rate_end_fraction),
             ("epsilon_start", self.epsilon_start),
             ("epsilon_end", self.epsilon_end),
             ("epsilon_decay_fraction", self.epsilon_decay_fraction),
@@ -110,6 +115,12 @@ impl PqnConfig {
             return bad("munchausen_clip", format!("{} must be < 0", self.munchausen_clip));
         }
         Ok(())
+    }
+
+    /// The Adam step size at `trial` of `trials`.
+    pub fn learning_rate_at(&self, trial: usize, trials: usize) -> f64 {
+        let f = trial as f64 / trials.max(1) as f64;
+        self.learning_rate * (1.0 - (1.0 - self.learning_rate_end_fraction) * f)
     }
 
     /// ε of the exploring flights at `trial` of `trials`.

@@ -2,6 +2,7 @@
 //! range checks (serde checks keys and enum values as it reads a file).
 
 use super::es::EsConfig;
+use super::pbt::PbtConfig;
 use super::pqn::PqnConfig;
 use super::sections::{AircraftConfig, Algorithm, EvalConfig, LearningConfig, NetworkConfig, PolicyConfig};
 use crate::agent::ga::GaParams;
@@ -36,6 +37,8 @@ pub struct TrainConfig {
     pub es: EsConfig,
     /// Batch-learner settings (used when `learning.algorithm = "pqn"`).
     pub pqn: PqnConfig,
+    /// Population-based training of a batch-learner population (off by default).
+    pub pbt: PbtConfig,
 }
 
 /// Which executor runs the trials (`backend`, `--backend`): `auto` takes a hardware GPU when
@@ -79,6 +82,7 @@ impl Default for TrainConfig {
             baseline: crate::task::baselines::PGains::default(),
             es: EsConfig::default(),
             pqn: PqnConfig::default(),
+            pbt: PbtConfig::default(),
         }
     }
 }
@@ -137,6 +141,9 @@ impl TrainConfig {
         }
         if self.learning.algorithm == Algorithm::Pqn {
             self.pqn.validate()?;
+            self.pbt.validate()?;
+        } else if self.pbt.every_trials > 0 {
+            return bad("pbt.every_trials", "population-based training needs learning.algorithm = \"pqn\"".into());
         } else if self.network.layer_norm {
             return bad("network.layer_norm", "a layer-normalised network needs learning.algorithm = \"pqn\" (the per-sample Q(λ) and ES learners train the paper's network)".into());
         }
@@ -151,6 +158,9 @@ impl TrainConfig {
             return bad("task.trial_seconds", "must be > 0".into());
         }
         self.validate_task()?;
+        if !(self.cost.shaping_mach_weight >= 0.0 && self.cost.shaping_mach_weight.is_finite()) {
+            return bad("cost.shaping_mach_weight", format!("{} must be a finite number >= 0", self.cost.shaping_mach_weight));
+        }
         if !(self.cost.shaping_lookahead_s >= 0.0 && self.cost.shaping_lookahead_s.is_finite()) {
             return bad("cost.shaping_lookahead_s", format!("{} must be a finite number >= 0", self.cost.shaping_lookahead_s));
         }

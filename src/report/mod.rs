@@ -1,9 +1,11 @@
 //! Reports: headless figures (PNG and SVG, plotters with a bundled font) of training runs
-//! and sweeps ([`plots`], drawn by [`figure`]), Tacview ACMI tracks of evaluation flights
+//! and sweeps ([`plots`], drawn by [`figure`]; a batch learner's curves and lineage,
+//! [`batch_plots`]), Tacview ACMI tracks of evaluation flights
 //! ([`acmi`]), and the CSV reader they share ([`table`]). (TensorBoard event files are
 //! `store::tensorboard`.)
 
 pub mod acmi;
+pub mod batch_plots;
 pub mod figure;
 pub mod plots;
 pub mod table;

@@ -246,6 +246,7 @@ pub fn plot_run(dir: &Path, out: &Path, opts: &PlotOptions) -> Result<Vec<PathBu
         written.extend(a.save(out, "eval_altitude_mach")?);
         written.extend(c.save(out, "eval_controls")?);
     }
+    written.extend(crate::report::batch_plots::plot_batch(dir, out)?);
     Ok(written)
 }
 

@@ -89,6 +89,11 @@ pub struct CostConfig {
     /// altitude and energy rates, so a control input that turns the rates toward the goal is
     /// rewarded at once (still potential-based: the optimal policy is unchanged).
     pub shaping_lookahead_s: f64,
+    /// Weight of a Mach term in the shaping potential, per `m_tol` of (predicted) Mach error
+    /// against the altitude and energy terms' per `h_tol_ft` (default: 0, none: the energy
+    /// term alone carries the speed, so a state low and fast by the same energy looks
+    /// finished).
+    pub shaping_mach_weight: f64,
 }
 
 impl Default for CostConfig {
@@ -104,6 +109,7 @@ impl Default for CostConfig {
             waypoint_seconds: 60.0,
             shaping_weight: 0.0,
             shaping_lookahead_s: 0.0,
+            shaping_mach_weight: 0.0,
         }
     }
 }

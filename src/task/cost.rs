@@ -89,7 +89,8 @@ impl Cost {
         let e_dot = s.hdot_fps as f64 + s.vt_fps as f64 * a * s.mach_dot as f64 / g;
         let dh = (s.h_ft as f64 + tau * s.hdot_fps as f64 - self.target_h) / self.cfg.h_tol_ft;
         let de = (e + tau * e_dot - e_target) / self.cfg.h_tol_ft;
-        -self.cfg.shaping_weight * (dh.abs() + de.abs())
+        let dm = (s.mach as f64 + tau * s.mach_dot as f64 - self.target_m) / self.cfg.m_tol;
+        -self.cfg.shaping_weight * (dh.abs() + de.abs() + self.cfg.shaping_mach_weight * dm.abs())
     }
 
     /// The largest cost anywhere in the task envelope (altitude between the crash floor and

@@ -153,7 +153,7 @@ fn learn(setup: &Setup, a: &mut Agent, eps: &[Episode], trial: usize, epsilon: f
     let up = UpdateParams {
         epochs: c.epochs,
         minibatch: c.minibatch,
-        adam: AdamParams::new(c.learning_rate as f32),
+        adam: AdamParams::new(c.learning_rate_at(trial, cfg.trials) as f32),
         max_grad_norm: c.max_grad_norm as f32,
     };
     let mut rng = a.rng.clone();

@@ -130,6 +130,18 @@ pub fn evaluate_and_summarise(
     Ok((summary, all))
 }
 
+/// Appends `rows` to `file` (at `path`), one JSON line each.
+fn write_lines<T: serde::Serialize>(file: &mut std::fs::File, rows: &[T], path: &Path) -> Result<(), Error> {
+    use std::io::Write;
+    let mut text = String::new();
+    for r in rows {
+        let line = serde_json::to_string(r).map_err(|e| Error::Serialize { what: path.display().to_string(), message: e.to_string() })?;
+        text.push_str(&line);
+        text.push('\n');
+    }
+    file.write_all(text.as_bytes()).map_err(|e| Error::io(path, e))
+}
+
 /// The scales of the agent with index `index` (the first agent's if none has it).
 fn agent_scales(agents: &[Agent], index: usize) -> crate::train::returns::Scales {
     agents.iter().find(|a| a.index == index).unwrap_or(&agents[0]).scales()
@@ -248,19 +260,29 @@ fn train_into(
         (true, Some(o)) => Some(std::fs::File::create(o.join("learning.jsonl")).map_err(|e| Error::io(o.join("learning.jsonl"), e))?),
         _ => None,
     };
+    let mut pbt_log = match (pqn && cfg.pbt.every_trials > 0, out) {
+        (true, Some(o)) => Some(std::fs::File::create(o.join("pbt.jsonl")).map_err(|e| Error::io(o.join("pbt.jsonl"), e))?),
+        _ => None,
+    };
+    let mut pbt_rng = crate::rng::Pcg32::new(cfg.seed, 0x9b7);
+    let mut scores = vec![(0.0f64, 0usize); agents.len()];
     for trial in 0..cfg.trials {
         let done = if pqn {
             let (done, batch) = crate::train::pqn::train_trial(&setup, &mut agents, rollout.as_mut(), trial)?;
-            if let (Some(f), Some(o)) = (batch_log.as_mut(), out) {
-                use std::io::Write;
-                let mut text = String::new();
-                for b in &batch {
-                    let line =
-                        serde_json::to_string(b).map_err(|e| Error::Serialize { what: "learning.jsonl".into(), message: e.to_string() })?;
-                    text.push_str(&line);
-                    text.push('\n');
+            for (s, b) in scores.iter_mut().zip(&batch) {
+                *s = (s.0 + b.greedy_return, s.1 + 1);
+            }
+            let every = cfg.pbt.every_trials;
+            if every > 0 && (trial + 1).is_multiple_of(every) && trial + 1 < cfg.trials {
+                let mean: Vec<f64> = scores.iter().map(|(s, n)| s / (*n).max(1) as f64).collect();
+                let events = crate::train::pbt::step(&mut agents, &mean, &cfg.pbt, &mut pbt_rng, trial);
+                scores.iter_mut().for_each(|s| *s = (0.0, 0));
+                if let (Some(f), Some(o)) = (pbt_log.as_mut(), out) {
+                    write_lines(f, &events, &o.join("pbt.jsonl"))?;
                 }
-                f.write_all(text.as_bytes()).map_err(|e| Error::io(o.join("learning.jsonl"), e))?;
+            }
+            if let (Some(f), Some(o)) = (batch_log.as_mut(), out) {
+                write_lines(f, &batch, &o.join("learning.jsonl"))?;
             }
             done
         } else {

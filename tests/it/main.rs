@@ -17,6 +17,7 @@ mod hostile_sweep;
 mod jsbsim_match;
 mod layers;
 mod plot;
+mod pqn;
 mod sweep;
 mod task_rules;
 mod train_cli;

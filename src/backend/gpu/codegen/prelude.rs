@@ -144,6 +144,7 @@ pub(super) fn task_prelude(out: &mut String, t: &TaskSpec) {
         ("COST_WAYPOINT_S", t.waypoint_s),
         ("COST_SHAPING_W", t.shaping_weight),
         ("COST_SHAPING_TAU", t.shaping_tau),
+        ("COST_SHAPING_MACH_W", t.shaping_mach_w),
         ("TASK_TARGET_H", t.target_h),
         ("TASK_TARGET_M", t.target_m),
         ("TASK_START_H", t.start_h),

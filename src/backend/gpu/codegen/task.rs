@@ -32,6 +32,7 @@ pub struct TaskSpec {
     pub waypoint_s: f32,
     pub shaping_weight: f32,
     pub shaping_tau: f32,
+    pub shaping_mach_w: f32,
     pub target_h: f32,
     pub target_m: f32,
     pub start_h: f32,
@@ -63,6 +64,7 @@ impl TaskSpec {
             waypoint_s: 1.0,
             shaping_weight: 0.0,
             shaping_tau: 0.0,
+            shaping_mach_w: 0.0,
             target_h: 0.0,
             target_m: 0.0,
             start_h: 0.0,
@@ -107,6 +109,7 @@ impl TaskSpec {
         t.waypoint_s = c.waypoint_seconds as f32;
         t.shaping_weight = c.shaping_weight as f32;
         t.shaping_tau = c.shaping_lookahead_s as f32;
+        t.shaping_mach_w = c.shaping_mach_weight as f32;
         let task = &world.task;
         t.target_h = task.target_altitude_ft as f32;
         t.target_m = task.target_mach as f32;

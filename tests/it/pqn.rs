@@ -1,0 +1,155 @@
+//! The from-scratch batch learner (`learning.algorithm = "pqn"`) end to end: `ftma train`
+//! writes its batch log and reports a run without a teacher; a saved layer-normalised agent
+//! evaluates to what training's own evaluation flew; the GPU rollout flies a
+//! layer-normalised network under the lookahead shaping potential like the CPU executor.
+
+use crate::common;
+use crate::gpu_support;
+use std::path::PathBuf;
+use std::process::Command;
+
+const FTMA: &str = env!("CARGO_BIN_EXE_ftma");
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ftma-pqn-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// The smoke config as a batch learner: 2 agents × 3 trials × 4 flights of 20 s at 2 Hz.
+const SETS: &[&str] = &[
+    "learning.algorithm=\"pqn\"",
+    "network.layer_norm=true",
+    "network.hidden=24",
+    "network.p_connect=1.0",
+    "trials=3",
+    "pqn.flights=4",
+    "pqn.train_starts=3",
+    "pqn.dueling=true",
+    "pqn.advantage_scale=0.5",
+    "task.decision_hz=2",
+    "cost.shaping_weight=0.05",
+    "cost.shaping_lookahead_s=10",
+];
+
+fn smoke_args() -> Vec<String> {
+    let mut v = vec!["--config".to_string(), common::repo().join("configs/smoke.toml").display().to_string()];
+    for s in SETS {
+        v.push("--set".into());
+        v.push(s.to_string());
+    }
+    v
+}
+
+#[test]
+fn pqn_train_reports_its_batches_and_no_teacher() {
+    let out = tmp("train");
+    let o = Command::new(FTMA)
+        .arg("train")
+        .args(smoke_args())
+        .args(["--backend", "cpu", "--json", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(s["teacher_used"], false);
+    assert_eq!(s["training_flights_per_agent"], 12, "3 trials × 4 flights");
+    for k in ["eval_captured_fraction", "eval_agents_captured_fraction", "eval_task_return_mean", "baseline_pcontrol_task_return"] {
+        assert!(s[k].is_number(), "{k}: {}", s[k]);
+    }
+    let log = std::fs::read_to_string(out.join("learning.jsonl")).unwrap();
+    let rows: Vec<serde_json::Value> = log.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(rows.len(), 6, "one row per agent per trial");
+    assert!(rows.iter().all(|r| r["flights"] == 4 && r["updates"].as_u64().unwrap() > 0 && r["loss"].as_f64().unwrap().is_finite()));
+    // ε falls from 1 over the first half of the 3 trials (span 1.5): 1, 1 − 0.95/1.5, 0.05.
+    let eps: Vec<f64> = rows.iter().filter(|r| r["agent"] == 0).map(|r| r["epsilon"].as_f64().unwrap()).collect();
+    assert!((eps[0] - 1.0).abs() < 1e-12 && (eps[1] - (1.0 - 0.95 / 1.5)).abs() < 1e-12 && (eps[2] - 0.05).abs() < 1e-12, "{eps:?}");
+    // The saved agent is layer-normalised, and `ftma eval` flies what training evaluated.
+    let ck = out.join("checkpoints/agent000.safetensors");
+    let e =
+        Command::new(FTMA).args(["eval", "--checkpoint"]).arg(&ck).args(["--trials", "2", "--json", "--backend", "cpu"]).output().unwrap();
+    assert!(e.status.success(), "{}", String::from_utf8_lossy(&e.stderr));
+    let ev: serde_json::Value = serde_json::from_slice(&e.stdout).unwrap();
+    let metrics = std::fs::read_to_string(out.join("metrics.jsonl")).unwrap();
+    let trained: Vec<serde_json::Value> = metrics
+        .lines()
+        .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
+        .filter(|r| r["kind"] == "eval" && r["agent"] == 0)
+        .collect();
+    let mean = trained.iter().map(|r| r["mc_return"].as_f64().unwrap()).sum::<f64>() / trained.len() as f64;
+    let got = ev["eval_return_mean"].as_f64().unwrap();
+    assert!((got - mean).abs() < 1e-9, "eval from the checkpoint {got} vs training's evaluation {mean}");
+}
+
+#[test]
+fn layer_norm_needs_the_batch_learner() {
+    let o = Command::new(FTMA).args(["train", "--set", "network.layer_norm=true", "--set", "trials=1", "--quiet"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(3), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("network.layer_norm"));
+}
+
+#[cfg(feature = "gpu")]
+#[test]
+fn gpu_rollout_flies_a_layer_normalised_net_like_the_cpu() {
+    use ftma::backend::{cpu, Flights, Rollout};
+    use ftma::train::agent::pilots;
+    use ftma::train::{Agent, Setup};
+    let Some(ctx) = gpu_support::context_or_skip("gpu_rollout_flies_a_layer_normalised_net_like_the_cpu") else { return };
+    let text = std::fs::read_to_string(common::repo().join("configs/smoke.toml")).unwrap();
+    let sets: Vec<String> = SETS.iter().map(|s| s.to_string()).collect();
+    let mut cfg = ftma::config::TrainConfig::resolve(Some(("smoke.toml", &text)), &sets).unwrap();
+    cfg.agents = 6;
+    let setup = Setup::new(cfg).unwrap();
+    let agents: Vec<Agent> = (0..6).map(|i| Agent::new(i, &setup)).collect();
+    assert!(agents[0].net.layer_norm);
+    let cpu = cpu::fly(&setup.world, &pilots(&agents, false, 5), &Flights::one_each(6));
+    let mut r = ftma::backend::gpu::GpuRollout::new(ctx);
+    let gpu = r.fly(&setup.world, &pilots(&agents, false, 5), &Flights::one_each(6)).unwrap().episodes;
+    let (mut same, mut total, mut dq, mut ds) = (0usize, 0usize, 0.0f32, 0.0f64);
+    for (c, g) in cpu.iter().zip(&gpu) {
+        total += c.steps.len();
+        for (a, b) in c.steps.iter().zip(&g.steps) {
+            if a.action != b.action {
+                break;
+            }
+            same += 1;
+            dq = a.q.iter().zip(&b.q).map(|(p, q)| (p - q).abs()).fold(dq, f32::max);
+            ds = ds.max((a.shaping - b.shaping).abs());
+        }
+    }
+    eprintln!("layer-normalised nets, GPU vs CPU: {same}/{total} decisions identical before any divergence; max |Δq| {dq:.2e}, max |Δshaping| {ds:.2e}");
+    assert!(same as f64 >= 0.9 * total as f64, "{same}/{total}");
+    assert!(dq < 1e-3, "Q-values differ by {dq}");
+    assert!(ds < 1e-3, "shaping terms differ by {ds}");
+}
+
+#[test]
+fn pbt_logs_its_copies_and_plots_the_lineage() {
+    let out = tmp("pbt");
+    let o = Command::new(FTMA)
+        .arg("train")
+        .args(smoke_args())
+        .args(["--set", "agents=4", "--set", "pbt.every_trials=1", "--set", "pbt.fraction=0.25", "--backend", "cpu", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let log = std::fs::read_to_string(out.join("pbt.jsonl")).unwrap();
+    let events: Vec<serde_json::Value> = log.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    // After trials 0 and 1 (not after the last): one of 4 agents copies each time.
+    assert_eq!(events.len(), 2, "{log}");
+    for e in &events {
+        assert_ne!(e["agent"], e["copied_from"]);
+        assert!(e["score"].as_f64().unwrap() <= e["source_score"].as_f64().unwrap());
+        let lr = e["learning_rate"].as_f64().unwrap();
+        // 3e-4 (the default) times one factor, or two when the source had been perturbed.
+        let ok = [0.8, 1.25, 0.64, 1.0, 1.5625].iter().any(|f| (lr - 3e-4 * f).abs() < 1e-12);
+        assert!(ok, "not the default 3e-4 perturbed by 0.8 or 1.25: {lr}");
+    }
+    let p = Command::new(FTMA).arg("plot").arg(&out).arg("--out").arg(out.join("plots")).output().unwrap();
+    assert!(p.status.success(), "{}", String::from_utf8_lossy(&p.stderr));
+    for f in ["capture.png", "lineage.png", "capture.svg", "lineage.svg"] {
+        assert!(out.join("plots").join(f).exists(), "{f}");
+    }
+}
