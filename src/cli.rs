@@ -288,6 +288,14 @@ pub struct EvalArgs {
     /// Replace the results of an earlier evaluation in --out (default: refuse, exit 2).
     #[arg(long, requires = "out")]
     pub overwrite: bool,
+    /// A TOML file of keys laid over the checkpoint's configuration (other starts, trial
+    /// lengths, limits, aircraft); keys the policy cannot serve are refused by name (exit 3).
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Override a key of the checkpoint's configuration, e.g. --set task.trial_seconds=200
+    /// (repeatable; after --config).
+    #[arg(long, value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
 }
 
 /// Which executor runs a command (`--backend`, `--adapter`).

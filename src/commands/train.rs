@@ -92,11 +92,10 @@ pub fn eval_on(a: &EvalArgs, backend: &Backend) -> Result<String, Error> {
     let side_path = a.checkpoint.with_extension("json");
     let side: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&side_path).map_err(|e| Error::io(&side_path, e))?)
         .map_err(|e| Error::Config(format!("{}: {e}", side_path.display())))?;
-    let mut cfg: TrainConfig =
+    let trained: TrainConfig =
         serde_json::from_value(side["config"].clone()).map_err(|e| Error::Config(format!("{}: config: {e}", side_path.display())))?;
-    cfg.eval.perturbed = a.trials - 1;
-    cfg.validate()?;
-    cfg.check_memory(1)?; // ftma eval evaluates one agent
+    trained.validate()?;
+    let cfg = &trained;
     let (net, ages, meta) = crate::train::checkpoint::load_agent(&a.checkpoint)?;
     let agent_of = side["agent"].as_u64().map(|v| v.to_string());
     let trials_of = side["trials"].as_u64().map(|v| v.to_string());
@@ -114,6 +113,20 @@ pub fn eval_on(a: &EvalArgs, backend: &Backend) -> Result<String, Error> {
     for (key, expected, whose) in want {
         check_identity(a, &meta, key, expected.as_deref(), whose)?;
     }
+    // The flags laid over the checkpoint's configuration, refused where the policy cannot
+    // serve them.
+    let mut cfg = trained.clone();
+    if a.config.is_some() || !a.set.is_empty() {
+        let file = match &a.config {
+            Some(p) => Some((p.display().to_string(), std::fs::read_to_string(p).map_err(|e| Error::io(p, e))?)),
+            None => None,
+        };
+        cfg = trained.resolve_over(file.as_ref().map(|(n, t)| (n.as_str(), t.as_str())), &a.set)?;
+        crate::config::policy_serves(&trained, &cfg)?;
+    }
+    cfg.eval.perturbed = a.trials - 1;
+    cfg.validate()?;
+    cfg.check_memory(1)?; // ftma eval evaluates one agent
     let setup = Setup::new(cfg)?;
     let tableau = setup.world.tableau.len().to_string();
     check_identity(a, &meta, "tableau", Some(&tableau), "the configured tableau")?;

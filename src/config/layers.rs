@@ -60,9 +60,16 @@ impl TrainConfig {
     /// keys, values and ranges (errors name the key) and the run's estimated memory
     /// ([`TrainConfig::check_memory`]).
     pub fn resolve(file: Option<(&str, &str)>, sets: &[String]) -> Result<Self, Error> {
-        let defaults = toml::Value::try_from(TrainConfig::default())
-            .map_err(|e| Error::Serialize { what: "the default configuration".into(), message: e.to_string() })?;
-        let mut v = defaults;
+        TrainConfig::default().resolve_over(file, sets)
+    }
+
+    /// Resolves `self` < `file` (its name and text, keys merged over `self`) < `sets`, then
+    /// checks as [`TrainConfig::resolve`] does (`ftma eval` layers its flags over a
+    /// checkpoint's configuration this way).
+    pub fn resolve_over(&self, file: Option<(&str, &str)>, sets: &[String]) -> Result<Self, Error> {
+        let base =
+            toml::Value::try_from(self).map_err(|e| Error::Serialize { what: "the base configuration".into(), message: e.to_string() })?;
+        let mut v = base;
         if let Some((name, text)) = file {
             let t: toml::Value = text.parse::<toml::Table>().map(toml::Value::Table).map_err(|e| Error::Config(format!("{name}: {e}")))?;
             // Maps such as init_props replace rather than merge, so a file can clear them.

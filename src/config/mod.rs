@@ -13,6 +13,7 @@ pub mod pbt;
 pub mod pqn;
 pub mod provenance;
 mod sections;
+mod serves;
 mod train_config;
 
 pub use es::{EsConfig, EsFitness};
@@ -20,6 +21,7 @@ pub use layers::{Layers, DEFAULT_CONFIG};
 pub use pbt::PbtConfig;
 pub use pqn::PqnConfig;
 pub use sections::{AircraftConfig, Algorithm, EvalConfig, LearningConfig, NetworkConfig, PolicyConfig, Targets};
+pub use serves::policy_serves;
 pub use train_config::{BackendChoice, TrainConfig};
 
 pub use crate::task::config::{CostConfig, CostKind, ObservationConfig, TaskConfig};

@@ -80,6 +80,23 @@ fn pqn_train_reports_its_batches_and_no_teacher() {
     let mean = trained.iter().map(|r| r["mc_return"].as_f64().unwrap()).sum::<f64>() / trained.len() as f64;
     let got = ev["eval_return_mean"].as_f64().unwrap();
     assert!((got - mean).abs() < 1e-9, "eval from the checkpoint {got} vs training's evaluation {mean}");
+    // Flown longer and from a lower start: served; at another target: refused by name.
+    let eval_set = |sets: &[&str]| {
+        let mut c = Command::new(FTMA);
+        c.args(["eval", "--checkpoint"]).arg(&ck).args(["--trials", "1", "--json", "--backend", "cpu"]);
+        for s in sets {
+            c.args(["--set", s]);
+        }
+        c.output().unwrap()
+    };
+    let longer = eval_set(&["task.trial_seconds=30", "task.start_altitude_ft=7500"]);
+    assert!(longer.status.success(), "{}", String::from_utf8_lossy(&longer.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&longer.stdout).unwrap();
+    assert_eq!(v["eval_flights"], 1);
+    let other = eval_set(&["task.target_mach=0.7"]);
+    assert_eq!(other.status.code(), Some(3));
+    let err = String::from_utf8_lossy(&other.stderr);
+    assert!(err.contains("task.target_mach") && err.contains("absolute altitude and Mach"), "{err}");
 }
 
 #[test]
