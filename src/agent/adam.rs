@@ -21,7 +21,7 @@ impl AdamParams {
 }
 
 /// The moments of one parameter vector.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Adam {
     pub m: Vec<f32>,
     pub v: Vec<f32>,

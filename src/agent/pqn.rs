@@ -84,7 +84,7 @@ pub fn targets(p: &TargetParams, q: &[Vec<f32>], actions: &[usize], rewards: &[f
 
 /// A dueling head: per output k, Q_k = V + c (A_k − mean_b A_b), with V = wv·[h; 1] and
 /// A_k = wa_k·[h; 1]. Linear in the hidden layer, so it folds into a plain output layer.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DuelingHead {
     /// Advantage rows, outputs × (hidden + 1).
     pub wa: Vec<f32>,
@@ -145,7 +145,7 @@ pub struct UpdateParams {
 
 /// The batch learner's state besides the network: the dueling head (if any) and Adam's
 /// moments of the input layer and of the head (the plain output layer without one).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PqnState {
     pub head: Option<DuelingHead>,
     pub adam_w1: Adam,

@@ -33,10 +33,13 @@ use std::sync::Arc;
 /// they take lessons (the batch's setup flies one set).
 pub fn can_share(a: &TrainConfig, b: &TrainConfig) -> bool {
     let teacher = |c: &TrainConfig| (c.learning.teacher_lessons > 0).then_some((c.seed, c.learning.teacher_flights));
-    // An evolution-strategy member is trained alone (its search is its own batch).
-    let qlambda = |c: &TrainConfig| c.learning.algorithm == Algorithm::QLambda;
-    qlambda(a)
-        && qlambda(b)
+    // An evolution-strategy member is trained alone (its search is its own batch); Q(λ) and
+    // batch-learner members share batches with their own kind (pqn members also with the
+    // same population-based training, which acts within a batch).
+    let batched = |c: &TrainConfig| matches!(c.learning.algorithm, Algorithm::QLambda | Algorithm::Pqn);
+    batched(a)
+        && a.learning.algorithm == b.learning.algorithm
+        && a.pbt == b.pbt
         && compatible(a, b)
         && a.trials == b.trials
         && (a.cost.shaping_weight == b.cost.shaping_weight)
@@ -82,8 +85,18 @@ fn agents_for(setup: &Setup, members: &[&Member], states: &mut [Option<State>]) 
             if let Some(s) = st {
                 a.net = s.net.clone();
                 a.trials_done = s.trials_done;
-                if let Learner::QLambda { ages, rng, q_positive_alarms } = &s.learner {
-                    (a.ages, a.rng, a.q_positive_alarms) = (ages.clone(), rng.clone(), *q_positive_alarms);
+                match &s.learner {
+                    Learner::QLambda { ages, rng, q_positive_alarms } => {
+                        (a.ages, a.rng, a.q_positive_alarms) = (ages.clone(), rng.clone(), *q_positive_alarms);
+                    }
+                    Learner::Pqn { ages, rng, q_positive_alarms, pqn, learning_rate, epsilon_end } => {
+                        (a.ages, a.rng, a.q_positive_alarms) = (ages.clone(), rng.clone(), *q_positive_alarms);
+                        a.pqn = Some((**pqn).clone());
+                        let mut cfg = m.cfg.clone();
+                        (cfg.pqn.learning_rate, cfg.pqn.epsilon_end) = (*learning_rate, *epsilon_end);
+                        a.cfg = Arc::new(cfg);
+                    }
+                    Learner::Es { .. } => {}
                 }
             }
             a
@@ -111,12 +124,18 @@ pub(crate) fn run_batch(
     let mut agents = agents_for(train_setup, members, states);
     let mut rows: Vec<Vec<Vec<TrialMetrics>>> = vec![];
     let mut writers = Vec::with_capacity(members.len());
+    let pqn = members[0].cfg.learning.algorithm == Algorithm::Pqn;
+    let mut batch_logs = Vec::new();
     for ((m, d), st) in members.iter().zip(&dirs).zip(states.iter_mut()) {
         std::fs::create_dir_all(d.join("trajectories")).map_err(|e| Error::io(d, e))?;
         write_atomic(&d.join("config.toml"), &m.cfg.to_toml()?)?;
         write_json(&d.join("member.json"), &member_json(m))?;
         write_member_meta(d, m, &opts.backend, (first > 0).then_some(first))?;
         let st = st.take();
+        if pqn {
+            let (b, p) = st.as_ref().map_or((&[][..], &[][..]), |s| (&s.batch_jsonl[..], &s.pbt_jsonl[..]));
+            batch_logs.push(BatchLogs::create(d, b, p, members[0].cfg.pbt.every_trials > 0)?);
+        }
         let (prior_jsonl, prior_csv) = st.as_ref().map_or((&[][..], &[][..]), |s| (&s.jsonl[..], &s.csv[..]));
         writers.push(Metrics::create(d, prior_jsonl, prior_csv, opts.tensorboard)?);
         rows.push(st.map(|s| s.rows.into_iter().map(|r| vec![r]).collect()).unwrap_or_default());
@@ -125,8 +144,30 @@ pub(crate) fn run_batch(
     let dt = train_setup.world.decision_dt();
     let n_actions = train_setup.world.tableau.len();
     let every = (trials / 10).max(1);
+    let pbt = members[0].cfg.pbt.clone();
+    // Population-based training's scores: each member's greedy returns since the last step
+    // (after a resume, from its learning.jsonl).
+    let mut scores: Vec<(f64, usize)> = batch_logs.iter().map(|l| l.score_since_last_step(&pbt, first)).collect();
     for trial in first..trials {
-        let done = train_trial(train_setup, &mut agents, rollout.as_mut(), trial)?;
+        let done = if pqn {
+            let (done, batch) = crate::train::pqn::train_trial(train_setup, &mut agents, rollout.as_mut(), trial)?;
+            for ((log, s), b) in batch_logs.iter_mut().zip(scores.iter_mut()).zip(&batch) {
+                log.write_batch(b)?;
+                *s = (s.0 + b.greedy_return, s.1 + 1);
+            }
+            if crate::train::pbt::due(&pbt, trial, trials) {
+                let mean: Vec<f64> = scores.iter().map(|(s, n)| s / (*n).max(1) as f64).collect();
+                let mut rng = crate::train::pbt::step_rng(members[0].seed, trial);
+                for e in crate::train::pbt::step(&mut agents, &mean, &pbt, &mut rng, trial) {
+                    let k = agents.iter().position(|a| a.index == e.agent).expect("an event names a member of the batch");
+                    batch_logs[k].write_event(&e)?;
+                }
+                scores.iter_mut().for_each(|s| *s = (0.0, 0));
+            }
+            done
+        } else {
+            train_trial(train_setup, &mut agents, rollout.as_mut(), trial)?
+        };
         let (trial_rows, eps) = (done.rows, done.episodes);
         for (k, r) in trial_rows.into_iter().enumerate() {
             writers[k].write(std::slice::from_ref(&r))?;
@@ -220,4 +261,65 @@ pub(crate) fn run_batch(
         return Ok(BatchOutcome::Stopped { finished, saved: members.len() - finished });
     }
     Ok(BatchOutcome::Done)
+}
+
+/// A pqn member's learning.jsonl (one row per trial) and, with population-based training,
+/// pbt.jsonl (the copies into it), started afresh with the lines kept from an earlier run.
+struct BatchLogs {
+    learning: std::fs::File,
+    pbt: Option<std::fs::File>,
+    dir: PathBuf,
+    prior: Vec<String>,
+}
+
+impl BatchLogs {
+    fn create(dir: &Path, learning: &[String], pbt: &[String], with_pbt: bool) -> Result<Self, Error> {
+        let text = |lines: &[String]| lines.iter().map(|l| format!("{l}\n")).collect::<String>();
+        write_atomic(&dir.join("learning.jsonl"), &text(learning))?;
+        if with_pbt {
+            write_atomic(&dir.join("pbt.jsonl"), &text(pbt))?;
+        }
+        let open = |name: &str| {
+            let p = dir.join(name);
+            std::fs::OpenOptions::new().append(true).open(&p).map_err(|e| Error::io(&p, e))
+        };
+        Ok(BatchLogs {
+            learning: open("learning.jsonl")?,
+            pbt: if with_pbt { Some(open("pbt.jsonl")?) } else { None },
+            dir: dir.to_path_buf(),
+            prior: learning.to_vec(),
+        })
+    }
+
+    /// The sum and count of greedy returns after the last exploit-and-explore step before
+    /// trial `first`, from the kept learning.jsonl lines.
+    fn score_since_last_step(&self, p: &crate::config::PbtConfig, first: usize) -> (f64, usize) {
+        let last_step = (0..first).rev().find(|&t| p.every_trials > 0 && (t + 1).is_multiple_of(p.every_trials));
+        self.prior
+            .iter()
+            .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+            .filter(|v| v["trial"].as_u64().is_some_and(|t| last_step.is_none_or(|s| t as usize > s)))
+            .fold((0.0, 0), |(s, n), v| (s + v["greedy_return"].as_f64().unwrap_or(0.0), n + 1))
+    }
+
+    fn line<T: serde::Serialize>(&self, v: &T) -> Result<String, Error> {
+        serde_json::to_string(v)
+            .map(|l| l + "\n")
+            .map_err(|e| Error::Serialize { what: self.dir.display().to_string(), message: e.to_string() })
+    }
+
+    fn write_batch(&mut self, b: &crate::train::pqn::BatchRow) -> Result<(), Error> {
+        use std::io::Write;
+        let l = self.line(b)?;
+        self.learning.write_all(l.as_bytes()).map_err(|e| Error::io(self.dir.join("learning.jsonl"), e))
+    }
+
+    fn write_event(&mut self, e: &crate::train::pbt::PbtEvent) -> Result<(), Error> {
+        use std::io::Write;
+        let l = self.line(e)?;
+        match self.pbt.as_mut() {
+            Some(f) => f.write_all(l.as_bytes()).map_err(|e| Error::io(self.dir.join("pbt.jsonl"), e)),
+            None => Ok(()),
+        }
+    }
 }

@@ -34,7 +34,7 @@ pub(crate) fn run_es_member(
     write_json(&dir.join("member.json"), &member_json(m))?;
     write_member_meta(&dir, m, &opts.backend, saved.as_ref().map(|s| s.trials_done).filter(|&g| g > 0))?;
     let (resume, prior_jsonl, prior_csv) = match saved {
-        Some(State { net, trials_done, learner: Learner::Es { search, start_rng }, rows, jsonl, csv }) => {
+        Some(State { net, trials_done, learner: Learner::Es { search, start_rng }, rows, jsonl, csv, .. }) => {
             let snapshot = EsSnapshot { generations: trials_done, searches: vec![SearchSnapshot { net, state: search }], start_rng };
             (Some(Resume { snapshot, rows: rows.into_iter().map(|r| vec![r]).collect() }), jsonl, csv)
         }

@@ -1,9 +1,12 @@
 //! A sweep member's saved training state (state.safetensors: the network, and in its
-//! metadata the learning rule's part: GA ages, generator and alarms for Q(λ), or an
-//! evolution-strategy search), saved atomically and loaded back with the metrics rows it
-//! reached, so a rerun continues exactly.
+//! metadata the learning rule's part: GA ages, generator and alarms for Q(λ); with them the
+//! batch learner's Adam moments, dueling head and population-based hyperparameters for
+//! pqn; or an evolution-strategy search), saved atomically and loaded back with the metrics
+//! rows it reached (and a pqn member's learning.jsonl and pbt.jsonl lines up to it), so a
+//! rerun continues exactly.
 
 use crate::agent::network::QNet;
+use crate::agent::pqn::PqnState;
 use crate::config::Algorithm;
 use crate::error::Error;
 use crate::rng::Pcg32;
@@ -27,6 +30,10 @@ pub(crate) struct State {
     /// The metrics lines of those rows, verbatim.
     pub(crate) jsonl: Vec<String>,
     pub(crate) csv: Vec<String>,
+    /// A pqn member's learning.jsonl lines of those trials and its pbt.jsonl lines before
+    /// them, verbatim (empty otherwise).
+    pub(crate) batch_jsonl: Vec<String>,
+    pub(crate) pbt_jsonl: Vec<String>,
 }
 
 /// The learning rule's part of a saved state.
@@ -36,11 +43,15 @@ pub(crate) enum Learner {
     QLambda { ages: Vec<u32>, rng: Pcg32, q_positive_alarms: usize },
     /// An evolution-strategy search (its centre weights are the network).
     Es { search: SearchState, start_rng: Pcg32 },
+    /// The batch learner: as Q(λ), with its Adam moments and head, and the learning rate and
+    /// final ε population-based training left it with.
+    Pqn { ages: Vec<u32>, rng: Pcg32, q_positive_alarms: usize, pqn: Box<PqnState>, learning_rate: f64, epsilon_end: f64 },
 }
 
 pub(crate) const STATE_FILE: &str = "state.safetensors";
 const Q_STATE_FORMAT: &str = "ftma-sweep-state-1";
 const ES_STATE_FORMAT: &str = "ftma-sweep-es-state-1";
+const PQN_STATE_FORMAT: &str = "ftma-sweep-pqn-state-1";
 
 /// A value as JSON for the state file's metadata.
 fn json<T: serde::Serialize>(v: &T) -> Result<String, Error> {
@@ -49,7 +60,7 @@ fn json<T: serde::Serialize>(v: &T) -> Result<String, Error> {
 
 /// Saves an in-progress agent (one file, written atomically).
 pub(crate) fn save_state(dir: &Path, m: &Member, a: &Agent) -> Result<(), Error> {
-    let meta = BTreeMap::from([
+    let mut meta = BTreeMap::from([
         ("format".to_string(), Q_STATE_FORMAT.to_string()),
         ("member".to_string(), m.id.clone()),
         ("agent".to_string(), a.index.to_string()),
@@ -57,6 +68,13 @@ pub(crate) fn save_state(dir: &Path, m: &Member, a: &Agent) -> Result<(), Error>
         ("q_positive_alarms".to_string(), a.q_positive_alarms.to_string()),
         ("rng".to_string(), json(&a.rng)?),
     ]);
+    if let Some(p) = &a.pqn {
+        meta.insert("format".into(), PQN_STATE_FORMAT.into());
+        meta.insert("pqn".into(), json(p)?);
+        // As bit patterns: a decimal round trip may be off by an ulp.
+        meta.insert("learning_rate_bits".into(), a.cfg.pqn.learning_rate.to_bits().to_string());
+        meta.insert("epsilon_end_bits".into(), a.cfg.pqn.epsilon_end.to_bits().to_string());
+    }
     checkpoint::save_agent(&dir.join(STATE_FILE), &a.net, &a.ages, &meta)
 }
 
@@ -99,6 +117,7 @@ pub(crate) fn load_state(dir: &Path, m: &Member, quiet: bool) -> Option<State> {
         .ok()?;
     let get = |k: &str| meta.get(k).cloned().unwrap_or_default();
     let es = m.cfg.learning.algorithm == Algorithm::Es;
+    let pqn = m.cfg.learning.algorithm == Algorithm::Pqn;
     let learner = (|| -> Option<Learner> {
         let rng = serde_json::from_str(&get("rng")).ok()?;
         Some(match get("format").as_str() {
@@ -111,7 +130,17 @@ pub(crate) fn load_state(dir: &Path, m: &Member, quiet: bool) -> Option<State> {
                 },
                 start_rng: serde_json::from_str(&get("start_rng")).ok()?,
             },
-            Q_STATE_FORMAT if !es => Learner::QLambda { ages, rng, q_positive_alarms: get("q_positive_alarms").parse().unwrap_or(0) },
+            PQN_STATE_FORMAT if pqn => Learner::Pqn {
+                ages,
+                rng,
+                q_positive_alarms: get("q_positive_alarms").parse().unwrap_or(0),
+                pqn: serde_json::from_str(&get("pqn")).ok()?,
+                learning_rate: f64::from_bits(get("learning_rate_bits").parse().ok()?),
+                epsilon_end: f64::from_bits(get("epsilon_end_bits").parse().ok()?),
+            },
+            Q_STATE_FORMAT if !es && !pqn => {
+                Learner::QLambda { ages, rng, q_positive_alarms: get("q_positive_alarms").parse().unwrap_or(0) }
+            }
             _ => return None,
         })
     })();
@@ -130,7 +159,21 @@ pub(crate) fn load_state(dir: &Path, m: &Member, quiet: bool) -> Option<State> {
         warn("metrics do not reach the saved trial");
         return None;
     };
-    Some(State { net, trials_done, learner, rows, jsonl, csv })
+    let (batch_jsonl, pbt_jsonl) = if pqn {
+        let lines =
+            |name: &str| std::fs::read_to_string(dir.join(name)).unwrap_or_default().lines().map(str::to_string).collect::<Vec<_>>();
+        let batch: Vec<String> = lines("learning.jsonl").into_iter().take(trials_done).collect();
+        let trial_of = |l: &String| serde_json::from_str::<serde_json::Value>(l).ok().and_then(|v| v["trial"].as_u64());
+        if batch.len() != trials_done || batch.iter().enumerate().any(|(i, l)| trial_of(l) != Some(i as u64)) {
+            warn("learning.jsonl does not reach the saved trial");
+            return None;
+        }
+        let pbt = lines("pbt.jsonl").into_iter().filter(|l| trial_of(l).is_some_and(|t| (t as usize) < trials_done)).collect();
+        (batch, pbt)
+    } else {
+        (vec![], vec![])
+    };
+    Some(State { net, trials_done, learner, rows, jsonl, csv, batch_jsonl, pbt_jsonl })
 }
 
 /// A member's first `n` training rows (of agent `agent`) from its metrics.csv (exact), with

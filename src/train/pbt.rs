@@ -41,6 +41,17 @@ pub fn pairs(scores: &[f64], fraction: f64, rng: &mut Pcg32) -> Vec<(usize, usiz
     worst.iter().map(|&w| (w, best[rng.sample(Below(k as u32))])).collect()
 }
 
+/// The generator of the exploit-and-explore step after `trial` (derived from the seed and the
+/// trial, so a resumed run draws what an uninterrupted one does).
+pub fn step_rng(seed: u64, trial: usize) -> Pcg32 {
+    Pcg32::new(seed, 0x9b7_0000 + trial as u64)
+}
+
+/// Whether an exploit-and-explore step follows `trial` of `trials`.
+pub fn due(p: &PbtConfig, trial: usize, trials: usize) -> bool {
+    p.every_trials > 0 && (trial + 1).is_multiple_of(p.every_trials) && trial + 1 < trials
+}
+
 /// A hyperparameter multiplied by one of the two factors, drawn with equal odds.
 pub fn perturb(value: f64, factors: [f64; 2], rng: &mut Pcg32) -> f64 {
     value * factors[rng.sample(Below(2))]

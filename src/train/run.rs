@@ -264,7 +264,6 @@ fn train_into(
         (true, Some(o)) => Some(std::fs::File::create(o.join("pbt.jsonl")).map_err(|e| Error::io(o.join("pbt.jsonl"), e))?),
         _ => None,
     };
-    let mut pbt_rng = crate::rng::Pcg32::new(cfg.seed, 0x9b7);
     let mut scores = vec![(0.0f64, 0usize); agents.len()];
     for trial in 0..cfg.trials {
         let done = if pqn {
@@ -272,10 +271,10 @@ fn train_into(
             for (s, b) in scores.iter_mut().zip(&batch) {
                 *s = (s.0 + b.greedy_return, s.1 + 1);
             }
-            let every = cfg.pbt.every_trials;
-            if every > 0 && (trial + 1).is_multiple_of(every) && trial + 1 < cfg.trials {
+            if crate::train::pbt::due(&cfg.pbt, trial, cfg.trials) {
                 let mean: Vec<f64> = scores.iter().map(|(s, n)| s / (*n).max(1) as f64).collect();
-                let events = crate::train::pbt::step(&mut agents, &mean, &cfg.pbt, &mut pbt_rng, trial);
+                let mut rng = crate::train::pbt::step_rng(cfg.seed, trial);
+                let events = crate::train::pbt::step(&mut agents, &mean, &cfg.pbt, &mut rng, trial);
                 scores.iter_mut().for_each(|s| *s = (0.0, 0));
                 if let (Some(f), Some(o)) = (pbt_log.as_mut(), out) {
                     write_lines(f, &events, &o.join("pbt.jsonl"))?;

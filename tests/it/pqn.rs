@@ -170,3 +170,59 @@ fn pbt_logs_its_copies_and_plots_the_lineage() {
         assert!(out.join("plots").join(f).exists(), "{f}");
     }
 }
+
+/// A sweep of four pqn members (two learning rates × two repeats) in one batch with
+/// population-based training every 2 trials: stopped by SIGTERM mid-training (exit 75) and
+/// rerun, it ends with the results, metrics, batch logs and copies of an uninterrupted run.
+#[test]
+fn a_pbt_sweep_stopped_and_rerun_matches_an_uninterrupted_run() {
+    use std::time::{Duration, Instant};
+    let d = tmp("pbt-sweep");
+    std::fs::create_dir_all(&d).unwrap();
+    let mut base = std::fs::read_to_string(common::repo().join("configs/smoke.toml")).unwrap().replace("trials = 6", "trials = 10");
+    base.push_str("\n[learning]\nalgorithm = \"pqn\"\n[network]\nlayer_norm = true\nhidden = 24\np_connect = 1.0\n");
+    base.push_str("[pqn]\nflights = 3\ntrain_starts = 2\n[pbt]\nevery_trials = 2\nfraction = 0.25\n");
+    std::fs::write(d.join("base.toml"), base).unwrap();
+    let spec = d.join("sweep.toml");
+    std::fs::write(
+        &spec,
+        "base = \"base.toml\"\nrepeats = 2\nseed = 5\n[parameters]\n\"pqn.learning_rate\" = { values = [0.0003, 0.001] }\n",
+    )
+    .unwrap();
+    let sweep = |out: &std::path::Path, extra: &[&str]| {
+        Command::new(FTMA)
+            .args(["sweep", "run", spec.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet", "--backend", "cpu"])
+            .args(extra)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let a = d.join("a");
+    let o = sweep(&a, &[]).wait_with_output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let copies: usize = common::member_files(&a, "pbt.jsonl").iter().map(|(_, t)| t.lines().count()).sum();
+    assert_eq!(copies, 4, "one copy after each of trials 2, 4, 6 and 8 (not after the last)");
+    let b = d.join("b");
+    let mut child = sweep(&b, &["--checkpoint-every", "0"]);
+    let t0 = Instant::now();
+    loop {
+        assert!(t0.elapsed() < Duration::from_secs(120), "no batch rows appeared");
+        assert!(child.try_wait().unwrap().is_none(), "the sweep ended before the signal");
+        if common::member_files(&b, "learning.jsonl").iter().any(|(_, m)| m.lines().count() >= 3) {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    assert!(Command::new("kill").args(["-TERM", &child.id().to_string()]).status().unwrap().success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(75), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = sweep(&b, &[]).wait_with_output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let read = |p: &std::path::Path| std::fs::read_to_string(p.join("results.csv")).unwrap();
+    assert_eq!(read(&b), read(&a), "results.csv after a stop and rerun equals the uninterrupted run's");
+    for f in ["metrics.csv", "learning.jsonl", "pbt.jsonl"] {
+        assert_eq!(common::member_files(&b, f), common::member_files(&a, f), "{f}");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
