@@ -11,12 +11,14 @@ use crate::agent::network::{bipolar, bipolar_slope, normalise, QNet};
 pub struct Grads {
     pub w1: Vec<f32>,
     pub w2: Vec<f32>,
+    /// The backward pass's per-sample buffers (hidden-layer gradients), reused.
+    scratch: Vec<f32>,
 }
 
 impl Grads {
     /// Zero gradients for `net`.
     pub fn zeros(net: &QNet) -> Self {
-        Grads { w1: vec![0.0; net.w1.len()], w2: vec![0.0; net.w2.len()] }
+        Grads { w1: vec![0.0; net.w1.len()], w2: vec![0.0; net.w2.len()], scratch: vec![0.0; net.hidden] }
     }
 
     /// Sets every gradient back to zero.
@@ -57,18 +59,27 @@ pub struct Trace {
 
 /// The forward pass of `net` at `x` (the same values as `QNet::forward`), with its trace.
 pub fn trace(net: &QNet, x: &[f32]) -> Trace {
-    let mut s_hat = net.pre_activations(x);
-    let inv_sigma = if net.layer_norm { normalise(&mut s_hat) } else { 1.0 };
-    let hidden: Vec<f32> = s_hat.iter().map(|s| bipolar(*s)).collect();
-    let q = net.output(&hidden);
-    Trace { s_hat, inv_sigma, hidden, q }
+    let mut t = Trace { s_hat: vec![], inv_sigma: 1.0, hidden: vec![], q: vec![] };
+    trace_into(net, x, &mut t);
+    t
+}
+
+/// [`trace`] into `t`, reusing its buffers (the batch learner's per-sample pass).
+pub fn trace_into(net: &QNet, x: &[f32], t: &mut Trace) {
+    net.pre_activations_into(x, &mut t.s_hat);
+    t.inv_sigma = if net.layer_norm { normalise(&mut t.s_hat) } else { 1.0 };
+    t.hidden.clear();
+    t.hidden.extend(t.s_hat.iter().map(|s| bipolar(*s)));
+    net.output_into(&t.hidden, &mut t.q);
 }
 
 /// Adds the gradient of Σ_k `dq[k]` · Q_k(`x`) (the trace `t` of `x`) to `g`; masked input
 /// weights get none.
 pub fn accumulate(net: &QNet, x: &[f32], t: &Trace, dq: &[f32], g: &mut Grads) {
     let (ni, nh) = (net.inputs + 1, net.hidden + 1);
-    let mut dh = vec![0.0f32; net.hidden];
+    // The hidden layer's gradient, then (in place) its pre-activations'.
+    let ds = &mut g.scratch;
+    ds.iter_mut().for_each(|d| *d = 0.0);
     for (k, &d) in dq.iter().enumerate() {
         if d == 0.0 {
             continue;
@@ -76,14 +87,16 @@ pub fn accumulate(net: &QNet, x: &[f32], t: &Trace, dq: &[f32], g: &mut Grads) {
         let row = k * nh;
         for j in 0..net.hidden {
             g.w2[row + j] += d * t.hidden[j];
-            dh[j] += d * net.w2[row + j];
+            ds[j] += d * net.w2[row + j];
         }
         if net.output_bias {
             g.w2[row + net.hidden] += d;
         }
     }
     // Through the sigmoid to the (normalised) pre-activations.
-    let mut ds: Vec<f32> = (0..net.hidden).map(|j| dh[j] * bipolar_slope(t.hidden[j])).collect();
+    for j in 0..net.hidden {
+        ds[j] *= bipolar_slope(t.hidden[j]);
+    }
     if net.layer_norm {
         let n = net.hidden as f32;
         let mean_d = ds.iter().sum::<f32>() / n;

@@ -126,32 +126,44 @@ impl QNet {
 
     /// The hidden nodes' weighted input sums (before any normalisation and the sigmoid).
     pub fn pre_activations(&self, x: &[f32]) -> Vec<f32> {
+        let mut s = Vec::with_capacity(self.hidden);
+        self.pre_activations_into(x, &mut s);
+        s
+    }
+
+    /// [`QNet::pre_activations`] into `out` (cleared first; a batch learner reuses it).
+    pub fn pre_activations_into(&self, x: &[f32], out: &mut Vec<f32>) {
         let n1 = self.inputs + 1;
-        (0..self.hidden)
-            .map(|j| {
-                let row = &self.w1[j * n1..(j + 1) * n1];
-                let mut s = -row[self.inputs];
-                for i in 0..self.inputs {
-                    s += row[i] * x[i];
-                }
-                s
-            })
-            .collect()
+        out.clear();
+        out.extend((0..self.hidden).map(|j| {
+            let row = &self.w1[j * n1..(j + 1) * n1];
+            let mut s = -row[self.inputs];
+            for i in 0..self.inputs {
+                s += row[i] * x[i];
+            }
+            s
+        }));
     }
 
     /// Outputs from hidden activations.
     pub fn output(&self, hidden: &[f32]) -> Vec<f32> {
+        let mut q = Vec::with_capacity(self.outputs);
+        self.output_into(hidden, &mut q);
+        q
+    }
+
+    /// [`QNet::output`] into `out` (cleared first; a batch learner reuses it).
+    pub fn output_into(&self, hidden: &[f32], out: &mut Vec<f32>) {
         let nh = self.hidden + 1;
-        (0..self.outputs)
-            .map(|k| {
-                let row = &self.w2[k * nh..(k + 1) * nh];
-                let mut s = if self.output_bias { row[self.hidden] } else { 0.0 };
-                for j in 0..self.hidden {
-                    s += row[j] * hidden[j];
-                }
-                s
-            })
-            .collect()
+        out.clear();
+        out.extend((0..self.outputs).map(|k| {
+            let row = &self.w2[k * nh..(k + 1) * nh];
+            let mut s = if self.output_bias { row[self.hidden] } else { 0.0 };
+            for j in 0..self.hidden {
+                s += row[j] * hidden[j];
+            }
+            s
+        }));
     }
 
     /// Gradient of output `k` with respect to every weight: (dQ_k/dw1, dQ_k/dw2).

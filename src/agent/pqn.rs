@@ -9,7 +9,7 @@
 #![allow(clippy::needless_range_loop, reason = "index loops mirror the head's equations")]
 
 use crate::agent::adam::{Adam, AdamParams};
-use crate::agent::backprop::{accumulate, trace, Grads};
+use crate::agent::backprop::{accumulate, trace, trace_into, Grads};
 use crate::agent::network::QNet;
 use crate::rng::{Below, Pcg32};
 use rand::Rng;
@@ -209,6 +209,7 @@ pub fn update(net: &mut QNet, state: &mut PqnState, samples: &[Sample], p: &Upda
     let mut order: Vec<usize> = (0..n).collect();
     let mut g = Grads::zeros(net);
     let mut dq = vec![0.0f32; net.outputs];
+    let mut t = trace(net, samples[0].x);
     let nh = net.hidden + 1;
     for _ in 0..p.epochs {
         for i in (1..n).rev() {
@@ -220,7 +221,7 @@ pub fn update(net: &mut QNet, state: &mut PqnState, samples: &[Sample], p: &Upda
             let mut loss = 0.0f64;
             for &i in chunk {
                 let s = &samples[i];
-                let t = trace(net, s.x);
+                trace_into(net, s.x, &mut t);
                 let err = t.q[s.action] - s.target;
                 loss += 0.5 * (err as f64) * (err as f64);
                 dq.iter_mut().for_each(|d| *d = 0.0);

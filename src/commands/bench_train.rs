@@ -54,11 +54,7 @@ fn measure(cfg: &TrainConfig, agents: usize, trials: usize, threads: usize, back
         let started = std::time::Instant::now();
         let mut sum = TrialTiming::default();
         for t in 0..trials {
-            let tm = if setup.cfg.learning.algorithm == crate::config::Algorithm::Pqn {
-                crate::train::pqn::train_trial(&setup, &mut pop, rollout.as_mut(), t)?.0.timing
-            } else {
-                train_trial(&setup, &mut pop, rollout.as_mut(), t)?.timing
-            };
+            let tm = train_trial(&setup, &mut pop, rollout.as_mut(), t)?.timing;
             sum.rollout_s += tm.rollout_s;
             sum.transfer_s += tm.transfer_s;
             sum.learn_s += tm.learn_s;

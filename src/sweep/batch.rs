@@ -9,7 +9,7 @@ use crate::config::{Algorithm, TrainConfig};
 use crate::error::Error;
 use crate::fdm::ir::Model;
 use crate::stats::median;
-use crate::store::{write_atomic, write_json};
+use crate::store::{append_jsonl, write_atomic, write_json};
 use crate::sweep::es_member::run_es_member;
 use crate::sweep::finish::finish_member;
 use crate::sweep::member::{member_dir, write_member_meta, Metrics};
@@ -147,27 +147,19 @@ pub(crate) fn run_batch(
     let pbt = members[0].cfg.pbt.clone();
     // Population-based training's scores: each member's greedy returns since the last step
     // (after a resume, from its learning.jsonl).
-    let mut scores: Vec<(f64, usize)> = batch_logs.iter().map(|l| l.score_since_last_step(&pbt, first)).collect();
+    let mut scores = crate::train::pbt::Scores::resumed(batch_logs.iter().map(|l| l.score_since_last_step(&pbt, first)).collect());
     for trial in first..trials {
-        let done = if pqn {
-            let (done, batch) = crate::train::pqn::train_trial(train_setup, &mut agents, rollout.as_mut(), trial)?;
-            for ((log, s), b) in batch_logs.iter_mut().zip(scores.iter_mut()).zip(&batch) {
+        let done = train_trial(train_setup, &mut agents, rollout.as_mut(), trial)?;
+        if pqn {
+            for (log, b) in batch_logs.iter_mut().zip(&done.batch) {
                 log.write_batch(b)?;
-                *s = (s.0 + b.greedy_return, s.1 + 1);
             }
-            if crate::train::pbt::due(&pbt, trial, trials) {
-                let mean: Vec<f64> = scores.iter().map(|(s, n)| s / (*n).max(1) as f64).collect();
-                let mut rng = crate::train::pbt::step_rng(members[0].seed, trial);
-                for e in crate::train::pbt::step(&mut agents, &mean, &pbt, &mut rng, trial) {
-                    let k = agents.iter().position(|a| a.index == e.agent).expect("an event names a member of the batch");
-                    batch_logs[k].write_event(&e)?;
-                }
-                scores.iter_mut().for_each(|s| *s = (0.0, 0));
+            scores.add(crate::train::pbt::greedy_returns(&done.batch));
+            for e in scores.step_if_due(&mut agents, &pbt, members[0].seed, trial, trials) {
+                let k = agents.iter().position(|a| a.index == e.agent).expect("an event names a member of the batch");
+                batch_logs[k].write_event(&e)?;
             }
-            done
-        } else {
-            train_trial(train_setup, &mut agents, rollout.as_mut(), trial)?
-        };
+        }
         let (trial_rows, eps) = (done.rows, done.episodes);
         for (k, r) in trial_rows.into_iter().enumerate() {
             writers[k].write(std::slice::from_ref(&r))?;
@@ -302,23 +294,13 @@ impl BatchLogs {
             .fold((0.0, 0), |(s, n), v| (s + v["greedy_return"].as_f64().unwrap_or(0.0), n + 1))
     }
 
-    fn line<T: serde::Serialize>(&self, v: &T) -> Result<String, Error> {
-        serde_json::to_string(v)
-            .map(|l| l + "\n")
-            .map_err(|e| Error::Serialize { what: self.dir.display().to_string(), message: e.to_string() })
-    }
-
-    fn write_batch(&mut self, b: &crate::train::pqn::BatchRow) -> Result<(), Error> {
-        use std::io::Write;
-        let l = self.line(b)?;
-        self.learning.write_all(l.as_bytes()).map_err(|e| Error::io(self.dir.join("learning.jsonl"), e))
+    fn write_batch(&mut self, b: &crate::train::outcome::BatchRow) -> Result<(), Error> {
+        append_jsonl(&mut self.learning, std::slice::from_ref(b), &self.dir.join("learning.jsonl"))
     }
 
     fn write_event(&mut self, e: &crate::train::pbt::PbtEvent) -> Result<(), Error> {
-        use std::io::Write;
-        let l = self.line(e)?;
         match self.pbt.as_mut() {
-            Some(f) => f.write_all(l.as_bytes()).map_err(|e| Error::io(self.dir.join("pbt.jsonl"), e)),
+            Some(f) => append_jsonl(f, std::slice::from_ref(e), &self.dir.join("pbt.jsonl")),
             None => Ok(()),
         }
     }

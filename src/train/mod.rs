@@ -16,6 +16,7 @@ pub mod meta;
 pub mod metrics;
 pub mod metrics_writer;
 pub mod out_dir;
+pub mod outcome;
 pub mod pbt;
 pub mod pqn;
 pub mod progress;

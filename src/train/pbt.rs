@@ -8,6 +8,7 @@
 use crate::config::PbtConfig;
 use crate::rng::{Below, Pcg32};
 use crate::train::agent::Agent;
+use crate::train::outcome::BatchRow;
 use rand::Rng;
 use std::sync::Arc;
 
@@ -25,6 +26,48 @@ pub struct PbtEvent {
     /// The hyperparameters after the copy and perturbation.
     pub learning_rate: f64,
     pub epsilon_end: f64,
+}
+
+/// Each agent's greedy-flight returns since the last exploit-and-explore step: the scores
+/// it is ranked by.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Scores(Vec<(f64, usize)>);
+
+impl Scores {
+    /// No returns yet for `n` agents.
+    pub fn new(n: usize) -> Self {
+        Scores(vec![(0.0, 0); n])
+    }
+
+    /// Resumed scores: each agent's (sum of returns, count) since the last step.
+    pub fn resumed(sums: Vec<(f64, usize)>) -> Self {
+        Scores(sums)
+    }
+
+    /// Adds one return per agent (in agent order).
+    pub fn add(&mut self, returns: impl IntoIterator<Item = f64>) {
+        for (s, r) in self.0.iter_mut().zip(returns) {
+            *s = (s.0 + r, s.1 + 1);
+        }
+    }
+
+    /// After `trial` of `trials`, when a step is due: ranks the agents by their mean score,
+    /// copies and perturbs (generator [`step_rng`] of `seed` and the trial), starts the
+    /// scores afresh and returns the copies; otherwise nothing.
+    pub fn step_if_due(&mut self, agents: &mut [Agent], p: &PbtConfig, seed: u64, trial: usize, trials: usize) -> Vec<PbtEvent> {
+        if !due(p, trial, trials) {
+            return vec![];
+        }
+        let mean: Vec<f64> = self.0.iter().map(|(s, n)| s / (*n).max(1) as f64).collect();
+        let events = step(agents, &mean, p, &mut step_rng(seed, trial), trial);
+        self.0.iter_mut().for_each(|s| *s = (0.0, 0));
+        events
+    }
+}
+
+/// The greedy returns of a trial's batch rows, in agent order.
+pub fn greedy_returns(rows: &[BatchRow]) -> impl Iterator<Item = f64> + '_ {
+    rows.iter().map(|b| b.greedy_return)
 }
 
 /// Which positions copy which: the `k = max(1, round(fraction × n))` lowest scores each copy

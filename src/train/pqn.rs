@@ -15,35 +15,12 @@ use crate::rng::Below;
 use crate::task::termination::End;
 use crate::train::agent::Agent;
 use crate::train::metrics::TrialMetrics;
+pub use crate::train::outcome::BatchRow;
+use crate::train::outcome::{TrialOutcome, TrialTiming};
 use crate::train::returns::{flight_metrics, learner_metrics, q_rows, rewards};
 use crate::train::setup::Setup;
-use crate::train::trial::{TrialOutcome, TrialTiming};
 use rand::Rng;
 use rayon::prelude::*;
-
-/// One agent's batch in a trial, as `learning.jsonl` records it.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct BatchRow {
-    pub agent: usize,
-    pub trial: usize,
-    /// Flights in the batch (the greedy one included) and ε of the exploring ones.
-    pub flights: usize,
-    pub epsilon: f64,
-    /// Over the exploring flights: fraction captured, fraction ending in a crash or
-    /// departure, mean discounted return.
-    pub explore_captured_fraction: f64,
-    pub explore_crash_fraction: f64,
-    pub explore_return_mean: f64,
-    /// The greedy flight's return and whether it captured.
-    pub greedy_return: f64,
-    pub greedy_captured: bool,
-    /// Mean ½(Q − G)² and gradient norm over the update's steps; steps taken.
-    pub loss: f64,
-    pub grad_norm: f64,
-    pub updates: usize,
-    /// Mean over the batch's decisions of max_a Q − min_a Q (the action gap the critic sees).
-    pub q_spread_mean: f64,
-}
 
 /// The flight index a pilot's ε-greedy draws are keyed on (agent's index × 4096 + flight).
 fn draw_index(agent: usize, flight: usize) -> u32 {
@@ -51,12 +28,7 @@ fn draw_index(agent: usize, flight: usize) -> u32 {
 }
 
 /// Flies one batch-learner trial for every agent on `rollout`, then updates each.
-pub fn train_trial(
-    setup: &Setup,
-    agents: &mut [Agent],
-    rollout: &mut dyn Rollout,
-    trial: usize,
-) -> Result<(TrialOutcome, Vec<BatchRow>), Error> {
+pub fn train_trial(setup: &Setup, agents: &mut [Agent], rollout: &mut dyn Rollout, trial: usize) -> Result<TrialOutcome, Error> {
     let t0 = std::time::Instant::now();
     let world = setup
         .train_world
@@ -103,7 +75,7 @@ pub fn train_trial(
     let episodes = per_agent.into_iter().filter_map(|mut v| (!v.is_empty()).then(|| v.swap_remove(0))).collect();
     let timing =
         TrialTiming { rollout_s: (t1 - t0).as_secs_f64(), learn_s, decisions, transfer_s: flown.transfer_s, replay_s: learn_s, ga_s: 0.0 };
-    Ok((TrialOutcome { rows, episodes, timing }, batch))
+    Ok(TrialOutcome { rows, episodes, batch, timing })
 }
 
 /// One agent's update from its batch `eps` (the greedy flight first).

@@ -7,7 +7,7 @@ use crate::config::{Algorithm, TrainConfig};
 use crate::error::Error;
 use crate::log::ProgressMode;
 use crate::stats::{mean, median};
-use crate::store::write_json;
+use crate::store::{append_jsonl, write_json};
 use crate::train::agent::Agent;
 use crate::train::checkpoint;
 use crate::train::evaluate::{baseline, evaluate};
@@ -128,18 +128,6 @@ pub fn evaluate_and_summarise(
     all.extend(noop_rows);
     all.extend(p_rows);
     Ok((summary, all))
-}
-
-/// Appends `rows` to `file` (at `path`), one JSON line each.
-fn write_lines<T: serde::Serialize>(file: &mut std::fs::File, rows: &[T], path: &Path) -> Result<(), Error> {
-    use std::io::Write;
-    let mut text = String::new();
-    for r in rows {
-        let line = serde_json::to_string(r).map_err(|e| Error::Serialize { what: path.display().to_string(), message: e.to_string() })?;
-        text.push_str(&line);
-        text.push('\n');
-    }
-    file.write_all(text.as_bytes()).map_err(|e| Error::io(path, e))
 }
 
 /// The scales of the agent with index `index` (the first agent's if none has it).
@@ -264,29 +252,19 @@ fn train_into(
         (true, Some(o)) => Some(std::fs::File::create(o.join("pbt.jsonl")).map_err(|e| Error::io(o.join("pbt.jsonl"), e))?),
         _ => None,
     };
-    let mut scores = vec![(0.0f64, 0usize); agents.len()];
+    let mut scores = crate::train::pbt::Scores::new(agents.len());
     for trial in 0..cfg.trials {
-        let done = if pqn {
-            let (done, batch) = crate::train::pqn::train_trial(&setup, &mut agents, rollout.as_mut(), trial)?;
-            for (s, b) in scores.iter_mut().zip(&batch) {
-                *s = (s.0 + b.greedy_return, s.1 + 1);
-            }
-            if crate::train::pbt::due(&cfg.pbt, trial, cfg.trials) {
-                let mean: Vec<f64> = scores.iter().map(|(s, n)| s / (*n).max(1) as f64).collect();
-                let mut rng = crate::train::pbt::step_rng(cfg.seed, trial);
-                let events = crate::train::pbt::step(&mut agents, &mean, &cfg.pbt, &mut rng, trial);
-                scores.iter_mut().for_each(|s| *s = (0.0, 0));
-                if let (Some(f), Some(o)) = (pbt_log.as_mut(), out) {
-                    write_lines(f, &events, &o.join("pbt.jsonl"))?;
-                }
+        let done = train_trial(&setup, &mut agents, rollout.as_mut(), trial)?;
+        if pqn {
+            scores.add(crate::train::pbt::greedy_returns(&done.batch));
+            let events = scores.step_if_due(&mut agents, &cfg.pbt, cfg.seed, trial, cfg.trials);
+            if let (Some(f), Some(o)) = (pbt_log.as_mut(), out) {
+                append_jsonl(f, &events, &o.join("pbt.jsonl"))?;
             }
             if let (Some(f), Some(o)) = (batch_log.as_mut(), out) {
-                write_lines(f, &batch, &o.join("learning.jsonl"))?;
+                append_jsonl(f, &done.batch, &o.join("learning.jsonl"))?;
             }
-            done
-        } else {
-            train_trial(&setup, &mut agents, rollout.as_mut(), trial)?
-        };
+        }
         let (rows, eps) = (done.rows, done.episodes);
         for r in &rows {
             if r.q_positive && !alarmed[r.agent] && !quiet {

@@ -1,8 +1,10 @@
 //! One training trial of a population: every agent flies from the nominal start on the
 //! run's executor (one batch, one dispatch on a GPU), then each replays its own trial and
-//! runs a GA generation, agents in parallel on CPU threads; with where the time went.
+//! runs a GA generation, agents in parallel on CPU threads; with where the time went. A
+//! batch-learner population (`learning.algorithm = "pqn"`) goes to `train::pqn` instead.
 
 use crate::backend::{Episode, Flights, Rollout};
+use crate::config::Algorithm;
 use crate::error::Error;
 use crate::train::agent::{pilots, Agent};
 use crate::train::learn::{learn, GA_NS, LEARN_NS};
@@ -11,37 +13,15 @@ use crate::train::returns::{flight_metrics, learner_metrics, rewards};
 use crate::train::setup::Setup;
 use rayon::prelude::*;
 
-/// Where a training trial's time went.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
-pub struct TrialTiming {
-    /// Flying the trial (observations, network forward passes, actions, the FDM).
-    pub rollout_s: f64,
-    /// Backward Q(λ) replay and the GA, all agents.
-    pub learn_s: f64,
-    /// Decisions flown, all agents.
-    pub decisions: usize,
-    /// Of the rollout: moving the history back from the device (0 on the CPU executor).
-    pub transfer_s: f64,
-    /// Of learning: the Q(λ) replay and the GA generation (wall time, split in the
-    /// proportion of their thread time).
-    pub replay_s: f64,
-    pub ga_s: f64,
-}
-
-/// A training trial's results.
-#[derive(Debug, Clone)]
-pub struct TrialOutcome {
-    /// One metrics row per agent, in agent order.
-    pub rows: Vec<TrialMetrics>,
-    /// The flights, in agent order.
-    pub episodes: Vec<Episode>,
-    pub timing: TrialTiming,
-}
+pub use crate::train::outcome::{TrialOutcome, TrialTiming};
 
 /// Flies one training trial for every agent on `rollout`, then replays and evolves each.
 /// Each flight's model random numbers are keyed on its agent's index (so a sweep member
 /// draws its own wherever it is packed).
 pub fn train_trial(setup: &Setup, agents: &mut [Agent], rollout: &mut dyn Rollout, trial: usize) -> Result<TrialOutcome, Error> {
+    if agents.first().is_some_and(|a| a.cfg.learning.algorithm == Algorithm::Pqn) {
+        return crate::train::pqn::train_trial(setup, agents, rollout, trial);
+    }
     let t0 = std::time::Instant::now();
     let mut flights = Flights::one_each(agents.len());
     flights.instance_of = Some(agents.iter().map(|a| (a.index & 0xff_ffff) as u32).collect());
@@ -86,5 +66,5 @@ fn learn_population(
         replay_s: learn_s - ga_s,
         ga_s,
     };
-    TrialOutcome { rows, episodes, timing }
+    TrialOutcome { rows, episodes, batch: vec![], timing }
 }
