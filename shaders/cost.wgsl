@@ -1,6 +1,6 @@
 // cost.wgsl: the immediate cost and the shaping potential, twin of `Cost` in
 // src/task/cost.rs (in f32; the CPU computes in f64). COST_KIND: 0 table3, 1 momentum,
-// 2 integral, 3 waypoints.
+// 2 integral, 3 waypoints. The targets are the instance's (its B_TARGET_* slots).
 
 struct CostState {
     h_ft: f32,
@@ -21,6 +21,8 @@ fn cost_distance(h: f32, m: f32, th: f32, tm: f32) -> f32 {
 
 // The cost after a decision of dt seconds; `integral` is the running integral term.
 fn cost_step(s: CostState, dt: f32, integral: ptr<function, f32>) -> f32 {
+    let TASK_TARGET_H = g(B_TARGET_H);
+    let TASK_TARGET_M = g(B_TARGET_M);
     let h = s.h_ft;
     let m = s.mach;
     if COST_KIND == 1u {
@@ -45,6 +47,8 @@ fn potential(s: CostState) -> f32 {
     if COST_SHAPING_W == 0.0 {
         return 0.0;
     }
+    let TASK_TARGET_H = g(B_TARGET_H);
+    let TASK_TARGET_M = g(B_TARGET_M);
     let gg = 32.174;
     var a = 1000.0;
     if s.mach > 0.0 {
@@ -58,4 +62,10 @@ fn potential(s: CostState) -> f32 {
     let de = (e + COST_SHAPING_TAU * e_dot - e_target) / COST_H_TOL;
     let dm = (s.mach + COST_SHAPING_TAU * s.mach_dot - TASK_TARGET_M) / COST_M_TOL;
     return -COST_SHAPING_W * (abs(dh) + abs(de) + COST_SHAPING_MACH_W * abs(dm));
+}
+
+// The capture bonus of a state: COST_CAPTURE_BONUS inside both capture tolerances.
+fn capture_bonus(s: CostState) -> f32 {
+    let inside = abs(s.h_ft - g(B_TARGET_H)) < TASK_CAPTURE_H && abs(s.mach - g(B_TARGET_M)) < TASK_CAPTURE_M;
+    return select(0.0, COST_CAPTURE_BONUS, inside);
 }

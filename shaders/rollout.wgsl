@@ -161,7 +161,7 @@ fn rollout_main(@builtin(global_invocation_id) gid: vec3<u32>) {
         rs.integral = integral;
         let phi1 = potential(after);
         HIST[rec + H_COST] = select(0.0, c, is_finite(c));
-        HIST[rec + H_SHAPING] = P.gamma * phi1 - phi0;
+        HIST[rec + H_SHAPING] = P.gamma * phi1 - phi0 + capture_bonus(after);
         HIST[rec + H_H] = after.h_ft;
         HIST[rec + H_MACH] = after.mach;
         HIST[rec + H_VALID] = 1.0;

@@ -44,13 +44,14 @@ pub fn fly(world: &World, pilots: &Pilots, flights: &Flights) -> Vec<Episode> {
         }
     }
     let starts: Vec<&[f32]> = flights.start_of.iter().map(|&k| world.starts[k].as_slice()).collect();
+    let targets: Vec<[f64; 2]> = flights.start_of.iter().map(|&k| world.targets[k]).collect();
     for (i, s) in starts.iter().enumerate() {
         batch.set_lane_state(i, s);
     }
     let pilot_of = |i: usize| flights.pilot_of[i];
     let threads = rayon::current_num_threads();
     if threads < 2 || n < 2 {
-        return fly_serial(world, &mut batch, &starts, pilots, &pilot_of);
+        return fly_serial(world, &mut batch, &starts, &targets, pilots, &pilot_of);
     }
     let size = n.div_ceil(threads.min(n));
     let groups: Vec<std::ops::Range<usize>> = (0..n).step_by(size).map(|a| a..(a + size).min(n)).collect();
@@ -60,15 +61,23 @@ pub fn fly(world: &World, pilots: &Pilots, flights: &Flights) -> Vec<Episode> {
         .map(|r| {
             let mut part = batch.compacted(&r.clone().collect::<Vec<_>>(), false);
             let off = r.start;
-            fly_serial(world, &mut part, &starts[r.clone()], pilots, &|i| pilot_of(off + i))
+            fly_serial(world, &mut part, &starts[r.clone()], &targets[r.clone()], pilots, &|i| pilot_of(off + i))
         })
         .collect();
     flown.into_iter().flatten().collect()
 }
 
-/// [`fly`] on the calling thread. Once half the flights or more have ended, the unfinished
-/// ones move into a compacted batch, so ended flights stop costing frames.
-fn fly_serial(world: &World, batch: &mut Batch, starts: &[&[f32]], pilots: &Pilots, pilot_of: &dyn Fn(usize) -> usize) -> Vec<Episode> {
+/// [`fly`] on the calling thread, flight `i` from `starts[i]` to `targets[i]`. Once half the
+/// flights or more have ended, the unfinished ones move into a compacted batch, so ended
+/// flights stop costing frames.
+fn fly_serial(
+    world: &World,
+    batch: &mut Batch,
+    starts: &[&[f32]],
+    targets: &[[f64; 2]],
+    pilots: &Pilots,
+    pilot_of: &dyn Fn(usize) -> usize,
+) -> Vec<Episode> {
     let n = batch.n;
     for (i, s) in starts.iter().enumerate() {
         batch.set_lane_state(i, s);
@@ -76,7 +85,7 @@ fn fly_serial(world: &World, batch: &mut Batch, starts: &[&[f32]], pilots: &Pilo
     let frames = world.frames_per_decision();
     let dt = world.decision_dt();
     let steps_total = world.steps_per_trial();
-    let mut costs: Vec<Cost> = (0..n).map(|_| Cost::new(&world.cost, &world.task)).collect();
+    let mut costs: Vec<Cost> = (0..n).map(|i| Cost::new(&world.cost, &world.task).to(targets[i])).collect();
     let mut steps: Vec<Vec<Step>> = (0..n).map(|_| Vec::with_capacity(steps_total)).collect();
     let mut ends: Vec<Option<End>> = vec![None; n];
     let mut hold: Vec<(usize, usize)> = vec![(0, 0); n];
@@ -136,15 +145,8 @@ fn fly_serial(world: &World, batch: &mut Batch, starts: &[&[f32]], pilots: &Pilo
                 }
                 Pilots::HoldTrim => (vec![], vec![], noop, false),
                 Pilots::Proportional(g) => {
-                    let view =
-                        PilotView { h_ft: raw[7], hdot_fps: raw[8], mach: raw[6], mach_dot: mach_dot[i], q_dps: raw[3], stick: raw[0] };
-                    let act = baselines::proportional(
-                        &world.tableau,
-                        &view,
-                        world.task.target_altitude_ft as f32,
-                        world.task.target_mach as f32,
-                        g,
-                    );
+                    let view = PilotView::of(cur, lane[i], mach_dot[i]);
+                    let act = baselines::proportional(&world.tableau, &view, targets[i][0] as f32, targets[i][1] as f32, g);
                     (vec![], vec![], act, false)
                 }
             };
@@ -169,7 +171,7 @@ fn fly_serial(world: &World, batch: &mut Batch, starts: &[&[f32]], pilots: &Pilo
             let phi1 = costs[i].potential(&after);
             let st = steps[i].last_mut().expect("a step was pushed");
             st.cost = if c.is_finite() { c } else { 0.0 };
-            st.shaping = world.shaping_gamma * phi1 - st.shaping;
+            st.shaping = world.shaping_gamma * phi1 - st.shaping + costs[i].bonus(&after);
             st.h_ft = after.h_ft;
             st.mach = after.mach;
             if let Some(e) = world.envelope.check(cur, lane[i]) {
@@ -197,7 +199,7 @@ fn fly_serial(world: &World, batch: &mut Batch, starts: &[&[f32]], pilots: &Pilo
     (0..n)
         .map(|i| {
             let (final_x, final_q) = finals[i].take().unwrap_or_else(|| final_of(cur, lane[i], i));
-            Episode { steps: std::mem::take(&mut steps[i]), end: ends[i].unwrap_or(End::TimeLimit), final_x, final_q }
+            Episode { steps: std::mem::take(&mut steps[i]), end: ends[i].unwrap_or(End::TimeLimit), final_x, final_q, target: targets[i] }
         })
         .collect()
 }

@@ -23,7 +23,8 @@ pub struct Step {
     pub explored: bool,
     /// Raw cost of the state the decision led to.
     pub cost: f64,
-    /// Shaping term γΦ(s') − Φ(s) (reward units, added to the reward as is).
+    /// Shaping term γΦ(s') − Φ(s) plus any capture bonus of s' (reward units, added to the
+    /// reward as is; outside the task's return).
     pub shaping: f64,
     /// Altitude after the decision (ft).
     pub h_ft: f32,
@@ -40,4 +41,6 @@ pub struct Episode {
     pub final_x: [f32; N],
     /// Q-values of the final state (empty for a baseline).
     pub final_q: Vec<f32>,
+    /// The flight's targets (altitude ft, Mach).
+    pub target: [f64; 2],
 }

@@ -5,6 +5,7 @@
 //! to a run's outputs. Below this layer nothing reads a `TrainConfig`: the task, agent and
 //! executors take their own sections or parameter structs.
 
+pub mod envelope;
 pub mod es;
 pub mod layers;
 pub mod memory;
@@ -16,6 +17,7 @@ mod sections;
 mod serves;
 mod train_config;
 
+pub use envelope::EnvelopeConfig;
 pub use es::{EsConfig, EsFitness};
 pub use layers::{Layers, DEFAULT_CONFIG};
 pub use pbt::PbtConfig;

@@ -146,8 +146,9 @@ pub struct PolicyConfig {
     pub epsilon: f64,
     /// Exploration probability in evaluation (default: 0).
     pub eval_epsilon: f64,
-    /// The action tableau: "table1" (the paper's five actions) or "full" (adds lateral stick
-    /// and rudder) (default: "table1").
+    /// The action tableau: "table1" (the paper's five actions), "full" (adds lateral stick
+    /// and rudder) or "fine" (adds stick and throttle rows by `fine_step_fraction` of the
+    /// steps) (default: "table1").
     pub tableau: Tableau,
     /// Stick increment (normalised; default: 0.01 = 0.5% of the [-1, 1] range).
     pub stick_step: f64,
@@ -156,11 +157,22 @@ pub struct PolicyConfig {
     /// An exploratory action is repeated for this many decisions (default: 1, the paper's
     /// one-step ε-greedy).
     pub explore_hold: usize,
+    /// The fine rows' steps as a fraction of `stick_step` and `throttle_step`, for the
+    /// "fine" tableau (default: 0.1).
+    pub fine_step_fraction: f64,
 }
 
 impl Default for PolicyConfig {
     fn default() -> Self {
-        PolicyConfig { epsilon: 0.1, eval_epsilon: 0.0, tableau: Tableau::Table1, stick_step: 0.01, throttle_step: 0.005, explore_hold: 1 }
+        PolicyConfig {
+            epsilon: 0.1,
+            eval_epsilon: 0.0,
+            tableau: Tableau::Table1,
+            stick_step: 0.01,
+            throttle_step: 0.005,
+            explore_hold: 1,
+            fine_step_fraction: 0.1,
+        }
     }
 }
 

@@ -2,7 +2,8 @@
 //! `--config`): other starts, trial lengths, limits, evaluation starts and aircraft are
 //! allowed; anything that changes what the network's inputs and outputs mean is refused by
 //! name: the observation's ranges, the action tableau and its steps, the decision rate, the
-//! network, and (the observation being absolute altitude and Mach) the targets.
+//! network, and (unless the policy's inputs include the errors to the targets or the
+//! targets) the targets.
 
 use super::train_config::TrainConfig;
 use crate::error::Error;
@@ -12,7 +13,8 @@ use crate::error::Error;
 pub fn policy_serves(trained: &TrainConfig, asked: &TrainConfig) -> Result<(), Error> {
     let refuse = |key: &str, why: String| Err(Error::invalid(key, why));
     let (t, a) = (&trained.task, &asked.task);
-    if t.target_altitude_ft != a.target_altitude_ft || t.target_mach != a.target_mach {
+    let sees_targets = trained.observation.sees_targets();
+    if !sees_targets && (t.target_altitude_ft != a.target_altitude_ft || t.target_mach != a.target_mach) {
         let key = if t.target_altitude_ft != a.target_altitude_ft { "task.target_altitude_ft" } else { "task.target_mach" };
         return refuse(
             key,
@@ -28,6 +30,9 @@ pub fn policy_serves(trained: &TrainConfig, asked: &TrainConfig) -> Result<(), E
             format!("the policy decides at {} Hz; its actions mean other control rates at {} Hz", t.decision_hz, a.decision_hz),
         );
     }
+    if trained.observation.inputs != asked.observation.inputs {
+        return refuse("observation.inputs", "the network's inputs are the trained ones, in their order".into());
+    }
     if trained.observation != asked.observation {
         return refuse(
             "observation.ranges",
@@ -35,13 +40,16 @@ pub fn policy_serves(trained: &TrainConfig, asked: &TrainConfig) -> Result<(), E
         );
     }
     let (tp, ap) = (&trained.policy, &asked.policy);
-    if tp.tableau != ap.tableau || tp.stick_step != ap.stick_step || tp.throttle_step != ap.throttle_step {
+    let fine_differs = tp.tableau == crate::task::actions::Tableau::Fine && tp.fine_step_fraction != ap.fine_step_fraction;
+    if tp.tableau != ap.tableau || tp.stick_step != ap.stick_step || tp.throttle_step != ap.throttle_step || fine_differs {
         let key = if tp.tableau != ap.tableau {
             "policy.tableau"
         } else if tp.stick_step != ap.stick_step {
             "policy.stick_step"
-        } else {
+        } else if tp.throttle_step != ap.throttle_step {
             "policy.throttle_step"
+        } else {
+            "policy.fine_step_fraction"
         };
         return refuse(key, "the policy's outputs are the trained tableau's actions; another tableau gives them other meanings".into());
     }

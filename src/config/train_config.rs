@@ -1,6 +1,7 @@
 //! [`TrainConfig`], the whole training configuration: its sections, built-in defaults and
 //! range checks (serde checks keys and enum values as it reads a file).
 
+use super::envelope::EnvelopeConfig;
 use super::es::EsConfig;
 use super::pbt::PbtConfig;
 use super::pqn::PqnConfig;
@@ -39,6 +40,8 @@ pub struct TrainConfig {
     pub pqn: PqnConfig,
     /// Population-based training of a batch-learner population (off by default).
     pub pbt: PbtConfig,
+    /// Training start/target pairs drawn from ranges, and the held-out grid.
+    pub envelope: EnvelopeConfig,
 }
 
 /// Which executor runs the trials (`backend`, `--backend`): `auto` takes a hardware GPU when
@@ -83,6 +86,7 @@ impl Default for TrainConfig {
             es: EsConfig::default(),
             pqn: PqnConfig::default(),
             pbt: PbtConfig::default(),
+            envelope: EnvelopeConfig::default(),
         }
     }
 }
@@ -139,6 +143,17 @@ impl TrainConfig {
         if self.learning.algorithm == Algorithm::Es {
             self.es.validate()?;
         }
+        self.validate_inputs()?;
+        self.envelope.validate()?;
+        if self.envelope.enabled && self.learning.algorithm != Algorithm::Pqn {
+            return bad("envelope.enabled", "a training envelope needs learning.algorithm = \"pqn\"".into());
+        }
+        if self.envelope.enabled && !self.observation.sees_targets() {
+            return bad(
+                "envelope.enabled",
+                "the policy's inputs do not see the targets: name h_err_ft and mach_err (or the targets) in observation.inputs".into(),
+            );
+        }
         if self.learning.algorithm == Algorithm::Pqn {
             self.pqn.validate()?;
             self.pbt.validate()?;
@@ -149,6 +164,12 @@ impl TrainConfig {
         }
         if !(self.policy.stick_step > 0.0 || self.policy.throttle_step > 0.0) {
             return bad("policy.stick_step", "the tableau's steps are all zero: it has no actions".into());
+        }
+        if !(self.policy.fine_step_fraction > 0.0 && self.policy.fine_step_fraction < 1.0) {
+            return bad(
+                "policy.fine_step_fraction",
+                format!("{} is not in (0, 1): the fine rows must be finer than the steps", self.policy.fine_step_fraction),
+            );
         }
         let frames = 120.0 / self.task.decision_hz;
         if !(frames >= 1.0 && (frames - frames.round()).abs() < 1e-9) {
@@ -186,12 +207,39 @@ impl TrainConfig {
             return bad("policy.explore_hold", "must be at least 1".into());
         }
         for (k, r) in &self.observation.ranges {
-            if !crate::task::observation::VARIABLES.iter().any(|v| v.name == k) {
+            if crate::task::observation::variable(k).is_none() {
                 return bad(&format!("observation.ranges.{k}"), "unknown variable".into());
             }
             if !(r[1] > r[0]) {
                 return bad(&format!("observation.ranges.{k}"), format!("{r:?} is not an increasing range"));
             }
+        }
+        Ok(())
+    }
+
+    /// `observation.inputs`: 16 known, distinct names; inputs other than the paper's only for
+    /// the batch learner (the paper's learners, its teacher and the evolution strategies read
+    /// the paper's variables by position).
+    fn validate_inputs(&self) -> Result<(), Error> {
+        use crate::task::observation::{paper_inputs, variable, N};
+        let bad = |key: &str, why: String| Err(Error::invalid(key, why));
+        let inputs = &self.observation.inputs;
+        if inputs.len() != N {
+            return bad("observation.inputs", format!("names {} inputs; the network takes exactly {N}", inputs.len()));
+        }
+        for (i, name) in inputs.iter().enumerate() {
+            if variable(name).is_none() {
+                return bad(
+                    "observation.inputs",
+                    format!("unknown input {name:?} (the paper's variables, h_err_ft, mach_err, h_target_ft, mach_target)"),
+                );
+            }
+            if inputs[..i].contains(name) {
+                return bad("observation.inputs", format!("{name:?} is named twice"));
+            }
+        }
+        if *inputs != paper_inputs() && self.learning.algorithm != Algorithm::Pqn {
+            return bad("observation.inputs", "inputs other than the paper's need learning.algorithm = \"pqn\"".into());
         }
         Ok(())
     }

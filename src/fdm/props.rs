@@ -316,6 +316,9 @@ builtins! {
     MAG_SPOILER_POS_RAD = "fcs/mag-spoiler-pos-rad", 0.0, Computed;
     // --- trim bookkeeping ---
     TRIM_COMPLETED = "simulation/trim-completed", 0.0, Computed;
+    // --- the maneuvering task's targets of each instance (not JSBSim's; set from the start) ---
+    TARGET_H = "ftma/task/target-altitude-ft", 0.0, Input;
+    TARGET_M = "ftma/task/target-mach", 0.0, Input;
 }
 
 /// Surface-position triples JSBSim keeps linked: writing the radian (or degree) property

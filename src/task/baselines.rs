@@ -20,6 +20,22 @@ pub struct PilotView {
     pub stick: f32,
 }
 
+impl PilotView {
+    /// The view of instance `lane` of `batch`, with the Mach rate `mach_dot` (1/s) of the
+    /// last decision.
+    pub fn of(batch: &crate::fdm::cpu::Batch, lane: usize, mach_dot: f32) -> Self {
+        use crate::fdm::props::b;
+        PilotView {
+            h_ft: batch.get(b::H_SL_FT, lane),
+            hdot_fps: batch.get(b::H_DOT, lane),
+            mach: batch.get(b::MACH, lane),
+            mach_dot,
+            q_dps: batch.get(b::Q, lane) * crate::task::observation::DEG,
+            stick: batch.get(b::ELEVATOR_CMD, lane),
+        }
+    }
+}
+
 /// The proportional controller's gains (defaults tuned on JSBSim's F-16 for this task).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]

@@ -94,6 +94,12 @@ pub struct CostConfig {
     /// term alone carries the speed, so a state low and fast by the same energy looks
     /// finished).
     pub shaping_mach_weight: f64,
+    /// Reward (in reward units, not cost) added for each decision that ends inside the
+    /// capture tolerances of both targets (`task.capture_altitude_ft`, `task.capture_mach`);
+    /// not potential-based, so it may change the optimal policy (toward the evaluation's
+    /// own success criterion). Carried with the shaping term, outside the task's return
+    /// (default: 0, none).
+    pub capture_bonus: f64,
 }
 
 impl Default for CostConfig {
@@ -110,17 +116,35 @@ impl Default for CostConfig {
             shaping_weight: 0.0,
             shaping_lookahead_s: 0.0,
             shaping_mach_weight: 0.0,
+            capture_bonus: 0.0,
         }
     }
 }
 
-/// Scaling of the 16 state variables to [-1, 1]: ranges per variable (defaults in
-/// [`crate::task::observation::VARIABLES`]), overridable per aircraft.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+/// The policy's 16 inputs and their scaling to [-1, 1]: ranges per variable (defaults in
+/// [`crate::task::observation::VARIABLES`] and `TARGET_VARIABLES`), overridable per aircraft.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ObservationConfig {
+    /// The 16 inputs by name, in order (default: the seed paper's 16 variables). Besides
+    /// those: `h_err_ft` (H − H*, ft), `mach_err` (M − M*), `h_target_ft`, `mach_target`.
+    pub inputs: Vec<String>,
     /// Range overrides, by variable name (e.g. `h_ft = [0, 20000]`).
     pub ranges: BTreeMap<String, [f64; 2]>,
+}
+
+impl Default for ObservationConfig {
+    fn default() -> Self {
+        ObservationConfig { inputs: crate::task::observation::paper_inputs(), ranges: BTreeMap::new() }
+    }
+}
+
+impl ObservationConfig {
+    /// Whether the inputs include the targets' errors or the targets (a policy that can fly
+    /// other targets than it trained on).
+    pub fn sees_targets(&self) -> bool {
+        self.inputs.iter().any(|n| crate::task::observation::TARGET_VARIABLES.iter().any(|v| v.name == n))
+    }
 }
 
 /// The immediate cost's form (`cost.kind`).

@@ -26,6 +26,8 @@ pub struct Cost {
     pub target_m: f64,
     pub start_h: f64,
     pub start_m: f64,
+    /// The capture tolerances (ft, Mach) of the capture bonus.
+    pub capture: [f64; 2],
     integral: f64,
 }
 
@@ -37,8 +39,14 @@ impl Cost {
             target_m: task.target_mach,
             start_h: task.start_altitude_ft,
             start_m: task.start_mach,
+            capture: [task.capture_altitude_ft, task.capture_mach],
             integral: 0.0,
         }
+    }
+
+    /// The same cost to the targets `t` (altitude ft, Mach).
+    pub fn to(self, t: [f64; 2]) -> Self {
+        Cost { target_h: t[0], target_m: t[1], ..self }
     }
 
     /// Clears the running state at the start of a trial.
@@ -93,6 +101,17 @@ impl Cost {
         -self.cfg.shaping_weight * (dh.abs() + de.abs() + self.cfg.shaping_mach_weight * dm.abs())
     }
 
+    /// The capture bonus of a state (reward units): `cost.capture_bonus` inside both
+    /// capture tolerances of the targets, else 0.
+    pub fn bonus(&self, s: &CostState) -> f64 {
+        let inside = (s.h_ft as f64 - self.target_h).abs() < self.capture[0] && (s.mach as f64 - self.target_m).abs() < self.capture[1];
+        if inside {
+            self.cfg.capture_bonus
+        } else {
+            0.0
+        }
+    }
+
     /// The largest cost anywhere in the task envelope (altitude between the crash floor and
     /// the ceiling, Mach within the limits), for the default terminal value.
     pub fn envelope_max(&self, task: &TaskConfig) -> f64 {
@@ -128,5 +147,18 @@ mod tests {
         // f32 states: the cost is exact to about 1e-3.
         assert!(c.step(&at(0.0), 0.1).abs() < 1e-3);
         assert!((c.step(&at(60.0), 0.1) - 960.0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn the_capture_bonus_is_paid_inside_both_tolerances_only() {
+        let cfg = CostConfig { capture_bonus: 0.25, ..Default::default() };
+        let c = Cost::new(&cfg, &TaskConfig::default()).to([10_000.0, 0.65]);
+        let at = |h_ft: f32, mach: f32| CostState { h_ft, mach, hdot_fps: 0.0, mach_dot: 0.0, vt_fps: 700.0, t: 0.0 };
+        // Tolerances 100 ft and 0.005 (the task's defaults).
+        assert_eq!(c.bonus(&at(10_099.0, 0.6549)), 0.25);
+        assert_eq!(c.bonus(&at(9_901.0, 0.6451)), 0.25);
+        assert_eq!(c.bonus(&at(10_101.0, 0.65)), 0.0);
+        assert_eq!(c.bonus(&at(10_000.0, 0.656)), 0.0);
+        assert_eq!(Cost::new(&CostConfig::default(), &TaskConfig::default()).to([10_000.0, 0.65]).bonus(&at(10_000.0, 0.65)), 0.0);
     }
 }

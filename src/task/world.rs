@@ -5,6 +5,7 @@
 //! pilots.
 
 use crate::fdm::ir::Model;
+use crate::fdm::props::b;
 use crate::task::actions::Action;
 use crate::task::config::{CostConfig, ObservationConfig, TaskConfig};
 use crate::task::controls::Controls;
@@ -16,8 +17,12 @@ use std::sync::Arc;
 #[derive(Debug, Clone)]
 pub struct World {
     pub model: Arc<Model>,
-    /// Start states (every slot of one instance); a flight names its start by index.
+    /// Start states (every slot of one instance); a flight names its start by index. Each
+    /// carries its targets in the `ftma/task/target-*` slots.
     pub starts: Vec<Vec<f32>>,
+    /// The (altitude ft, Mach) targets of each start (what its target slots hold, in f64 for
+    /// the CPU's cost).
+    pub targets: Vec<[f64; 2]>,
     pub observer: Observer,
     pub controls: Controls,
     pub envelope: Envelope,
@@ -30,8 +35,8 @@ pub struct World {
 }
 
 impl World {
-    /// The world of `task` and `cost` on `model` from `starts`, observed with `observation`'s
-    /// ranges and acting through `tableau`.
+    /// The world of `task` and `cost` on `model` from `starts` (to the task's targets),
+    /// observed with `observation`'s inputs and ranges and acting through `tableau`.
     pub fn new(
         model: Arc<Model>,
         starts: Vec<Vec<f32>>,
@@ -41,12 +46,14 @@ impl World {
         tableau: Vec<Action>,
         shaping_gamma: f64,
     ) -> Self {
+        let targets = vec![[task.target_altitude_ft, task.target_mach]; starts.len()];
         World {
-            observer: Observer::new(&model, &observation.ranges),
+            observer: Observer::new(&model, &observation.inputs, &observation.ranges),
             controls: Controls::new(&model),
             envelope: Envelope::new(&model, task),
             model,
-            starts,
+            starts: stamped(starts, &targets),
+            targets,
             tableau,
             task: task.clone(),
             cost: cost.clone(),
@@ -54,9 +61,16 @@ impl World {
         }
     }
 
-    /// The same world flown from other start states.
+    /// The same world flown from other start states, to the task's targets.
     pub fn with_starts(&self, starts: Vec<Vec<f32>>) -> Self {
-        World { starts, ..self.clone() }
+        let targets = vec![[self.task.target_altitude_ft, self.task.target_mach]; starts.len()];
+        self.with_pairs(starts, targets)
+    }
+
+    /// The same world flown from other start states, start `i` to `targets[i]` (altitude ft,
+    /// Mach).
+    pub fn with_pairs(&self, starts: Vec<Vec<f32>>, targets: Vec<[f64; 2]>) -> Self {
+        World { starts: stamped(starts, &targets), targets, ..self.clone() }
     }
 
     /// Frames per decision at 120 Hz.
@@ -73,4 +87,13 @@ impl World {
     pub fn decision_dt(&self) -> f64 {
         self.task.decision_dt()
     }
+}
+
+/// `starts` with each one's target slots set to its target.
+fn stamped(mut starts: Vec<Vec<f32>>, targets: &[[f64; 2]]) -> Vec<Vec<f32>> {
+    for (s, t) in starts.iter_mut().zip(targets) {
+        s[b::TARGET_H as usize] = t[0] as f32;
+        s[b::TARGET_M as usize] = t[1] as f32;
+    }
+    starts
 }

@@ -122,4 +122,12 @@ pub struct Summary {
     /// Whether training was shown the proportional controller anywhere (teacher lessons, or
     /// the imitation that starts an evolution-strategy search).
     pub teacher_used: bool,
+    /// With a training envelope: the held-out grid's pairs, and the fractions of the agents'
+    /// and of the proportional controller's grid flights that captured (`grid.jsonl`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eval_grid_pairs: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eval_grid_captured_fraction: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub baseline_pcontrol_grid_captured_fraction: Option<f64>,
 }

@@ -8,8 +8,10 @@
 
 pub mod agent;
 pub mod checkpoint;
+pub mod envelope;
 pub mod es;
 pub mod evaluate;
+pub mod grid;
 pub mod imitate;
 pub mod learn;
 pub mod meta;

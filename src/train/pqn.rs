@@ -14,6 +14,7 @@ use crate::error::Error;
 use crate::rng::Below;
 use crate::task::termination::End;
 use crate::train::agent::Agent;
+use crate::train::envelope::draw_target;
 use crate::train::metrics::TrialMetrics;
 pub use crate::train::outcome::BatchRow;
 use crate::train::outcome::{TrialOutcome, TrialTiming};
@@ -39,11 +40,23 @@ pub fn train_trial(setup: &Setup, agents: &mut [Agent], rollout: &mut dyn Rollou
     // (agent, draw index, ε, exploratory hold) of each flight.
     let mut plan: Vec<(usize, u32, f32, usize)> = vec![];
     let mut counts = Vec::with_capacity(agents.len());
+    // With an envelope, every flight's own (start, targets) pair: the world flown is then
+    // one start per flight.
+    let enveloped = agents.iter().any(|a| a.cfg.envelope.enabled);
+    let mut pairs: Vec<(usize, [f64; 2])> = vec![];
     for (ai, a) in agents.iter_mut().enumerate() {
         let c = &a.cfg.pqn;
         let eps = c.epsilon(trial, a.cfg.trials) as f32;
         for k in 0..c.flights {
             let start = if k == 0 || n_starts < 2 { 0 } else { 1 + a.rng.sample(Below(n_starts as u32 - 1)) };
+            if enveloped {
+                let target = if k > 0 && a.cfg.envelope.enabled {
+                    draw_target(&mut a.rng, &world.starts[start], &a.cfg.envelope)
+                } else {
+                    world.targets[start]
+                };
+                pairs.push((start, target));
+            }
             flights.start_of.push(start);
             flights.pilot_of.push(plan.len());
             let id = draw_index(a.index, k);
@@ -55,6 +68,15 @@ pub fn train_trial(setup: &Setup, agents: &mut [Agent], rollout: &mut dyn Rollou
     }
     let pilots: Vec<NetPilot> =
         plan.iter().map(|&(ai, id, epsilon, explore_hold)| NetPilot { index: id, epsilon, explore_hold, ..agents[ai].pilot() }).collect();
+    let paired;
+    let world = if enveloped {
+        flights.start_of = (0..pairs.len()).collect();
+        let (starts, targets) = pairs.iter().map(|&(s, t)| (world.starts[s].clone(), t)).unzip();
+        paired = world.with_pairs(starts, targets);
+        &paired
+    } else {
+        world
+    };
     let flown = rollout.fly(world, &Pilots::Nets { nets: pilots, eval: false, trial: trial as u32 }, &flights)?;
     let t1 = std::time::Instant::now();
     let mut per_agent: Vec<Vec<Episode>> = Vec::with_capacity(agents.len());

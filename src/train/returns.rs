@@ -44,12 +44,12 @@ pub fn flight_metrics(setup: &Setup, sc: &Scales, ep: &Episode, agent: usize, tr
     let mc_return_bootstrapped = mc + disc * if boot.is_finite() { boot } else { 0.0 };
     let t = &setup.cfg.task;
     let dt = t.decision_dt();
-    let within = |s: &Step| {
-        ((s.h_ft as f64 - t.target_altitude_ft).abs() < t.capture_altitude_ft) && ((s.mach as f64 - t.target_mach).abs() < t.capture_mach)
-    };
+    let [target_h, target_m] = ep.target;
+    let within =
+        |s: &Step| ((s.h_ft as f64 - target_h).abs() < t.capture_altitude_ft) && ((s.mach as f64 - target_m).abs() < t.capture_mach);
     let last = ep.steps.last();
-    let final_abs_dh_ft = last.map_or(f64::NAN, |s| (s.h_ft as f64 - t.target_altitude_ft).abs());
-    let final_abs_dmach = last.map_or(f64::NAN, |s| (s.mach as f64 - t.target_mach).abs());
+    let final_abs_dh_ft = last.map_or(f64::NAN, |s| (s.h_ft as f64 - target_h).abs());
+    let final_abs_dmach = last.map_or(f64::NAN, |s| (s.mach as f64 - target_m).abs());
     let captured = ep.end == End::TimeLimit && last.is_some_and(within);
     let q_abs_max = ep.steps.iter().flat_map(|s| s.q.iter()).map(|v| v.abs() as f64).fold(0.0, f64::max);
     TrialMetrics {
@@ -97,4 +97,19 @@ pub fn q_rows(ep: &Episode) -> Vec<Vec<f64>> {
         .map(|s| s.q.iter().map(|v| *v as f64).collect())
         .chain(std::iter::once(ep.final_q.iter().map(|v| *v as f64).collect()))
         .collect()
+}
+
+/// A flight's discounted return without the shaping term: Σ γ^t (−scale × cost), plus γ^T
+/// × the terminal value after a crash or departure.
+pub fn task_return(sc: &Scales, ep: &Episode) -> f64 {
+    let mut g = 0.0;
+    let mut disc = 1.0;
+    for s in &ep.steps {
+        g -= disc * sc.reward_scale * s.cost;
+        disc *= sc.gamma;
+    }
+    if ep.end.terminal() {
+        g += disc * sc.terminal_value;
+    }
+    g
 }

@@ -14,6 +14,7 @@ use crate::train::evaluate::{baseline, evaluate};
 use crate::train::metrics::{Summary, TrialMetrics};
 use crate::train::metrics_writer::MetricsWriter;
 use crate::train::progress::Progress;
+use crate::train::returns::task_return;
 use crate::train::setup::Setup;
 use crate::train::trajectory::write_trajectory;
 use crate::train::trial::train_trial;
@@ -77,6 +78,13 @@ pub fn evaluate_and_summarise(
             }
         }
     }
+    let grid = if cfg.envelope.enabled { Some(crate::train::grid::fly_grid(setup, agents, rollout)?) } else { None };
+    if let (Some(out), Some(g)) = (out, &grid) {
+        let path = out.join("grid.jsonl");
+        let lines: Result<Vec<String>, _> = g.rows.iter().map(serde_json::to_string).collect();
+        let lines = lines.map_err(|e| Error::Serialize { what: path.display().to_string(), message: e.to_string() })?;
+        crate::store::write_atomic(&path, &(lines.join("\n") + "\n"))?;
+    }
     let per_agent = |f: &dyn Fn(&TrialMetrics) -> f64, first: bool| -> f64 {
         let p = agents.len();
         let vals: Vec<f64> = (0..p)
@@ -123,6 +131,9 @@ pub fn evaluate_and_summarise(
         baseline_pcontrol_task_return: mean(&p_eps.iter().map(|e| task_return(&setup.scales(), e)).collect::<Vec<_>>()),
         training_flights_per_agent: cfg.trials * cfg.flights_per_trial(),
         teacher_used: cfg.teacher_used(),
+        eval_grid_pairs: grid.as_ref().map(|g| g.pairs),
+        eval_grid_captured_fraction: grid.as_ref().map(|g| g.captured_fraction),
+        baseline_pcontrol_grid_captured_fraction: grid.as_ref().map(|g| g.pcontrol_captured_fraction),
     };
     let mut all = eval_rows;
     all.extend(noop_rows);
@@ -133,21 +144,6 @@ pub fn evaluate_and_summarise(
 /// The scales of the agent with index `index` (the first agent's if none has it).
 fn agent_scales(agents: &[Agent], index: usize) -> crate::train::returns::Scales {
     agents.iter().find(|a| a.index == index).unwrap_or(&agents[0]).scales()
-}
-
-/// A flight's discounted return without the shaping term: Σ γ^t (−scale × cost), plus γ^T
-/// × the terminal value after a crash or departure.
-pub fn task_return(sc: &crate::train::returns::Scales, ep: &crate::backend::Episode) -> f64 {
-    let mut g = 0.0;
-    let mut disc = 1.0;
-    for s in &ep.steps {
-        g -= disc * sc.reward_scale * s.cost;
-        disc *= sc.gamma;
-    }
-    if ep.end.terminal() {
-        g += disc * sc.terminal_value;
-    }
-    g
 }
 
 /// What a run reports besides its files: messages, progress and TensorBoard scalars.

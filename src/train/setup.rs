@@ -115,7 +115,7 @@ impl Setup {
 /// The task's world under `cfg` on `model` from `starts`.
 pub fn world_of(cfg: &TrainConfig, model: Arc<Model>, starts: Vec<Vec<f32>>) -> World {
     let p = &cfg.policy;
-    let tableau = p.tableau.actions(p.stick_step as f32, p.throttle_step as f32);
+    let tableau = p.tableau.actions(p.stick_step as f32, p.throttle_step as f32, p.fine_step_fraction as f32);
     World::new(model, starts, &cfg.task, &cfg.cost, &cfg.observation, tableau, cfg.learning.gamma)
 }
 
@@ -173,6 +173,7 @@ pub fn compatible(a: &TrainConfig, b: &TrainConfig) -> bool {
         && a.observation == b.observation
         && a.eval == b.eval
         && a.baseline == b.baseline
+        && a.envelope == b.envelope
         && {
             let p = |c: &TrainConfig| (c.policy.tableau, c.policy.stick_step, c.policy.throttle_step);
             p(a) == p(b)

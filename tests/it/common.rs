@@ -22,6 +22,16 @@ pub const CASES: &[(&str, &str, f32, f32)] = &[
     ("f106-10000", "configs/aircraft/f106/f106.xml", 10000.0, 0.65),
 ];
 
+/// `--config configs/smoke.toml` with `--set` for each of `sets`.
+pub fn smoke_args(sets: &[&str]) -> Vec<String> {
+    let mut v = vec!["--config".to_string(), repo().join("configs/smoke.toml").display().to_string()];
+    for s in sets {
+        v.push("--set".into());
+        v.push(s.to_string());
+    }
+    v
+}
+
 /// Repository root.
 pub fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

@@ -8,6 +8,7 @@ mod bad_input;
 mod batch_compaction;
 mod bench_cli;
 mod completions;
+mod envelope;
 mod fcs_components;
 mod gpu_parity;
 mod gpu_train;

@@ -17,7 +17,7 @@ fn tmp(name: &str) -> PathBuf {
 }
 
 /// The smoke config as a batch learner: 2 agents × 3 trials × 4 flights of 20 s at 2 Hz.
-const SETS: &[&str] = &[
+pub const SETS: &[&str] = &[
     "learning.algorithm=\"pqn\"",
     "network.layer_norm=true",
     "network.hidden=24",
@@ -33,12 +33,7 @@ const SETS: &[&str] = &[
 ];
 
 fn smoke_args() -> Vec<String> {
-    let mut v = vec!["--config".to_string(), common::repo().join("configs/smoke.toml").display().to_string()];
-    for s in SETS {
-        v.push("--set".into());
-        v.push(s.to_string());
-    }
-    v
+    common::smoke_args(SETS)
 }
 
 #[test]

@@ -271,4 +271,6 @@ pub const BUILTINS: &[(&str, u32)] = &[
     ("SPOILER_POS_NORM", b::SPOILER_POS_NORM),
     ("MAG_SPOILER_POS_RAD", b::MAG_SPOILER_POS_RAD),
     ("TRIM_COMPLETED", b::TRIM_COMPLETED),
+    ("TARGET_H", b::TARGET_H),
+    ("TARGET_M", b::TARGET_M),
 ];

@@ -258,6 +258,7 @@ impl GpuRollout {
                     end: end_of_code(roll[i].ended),
                     final_x,
                     final_q: fr[N..N + actions].iter().map(|w| f32::from_bits(*w)).collect(),
+                    target: world.targets[start_of[i]],
                 }
             })
             .collect();

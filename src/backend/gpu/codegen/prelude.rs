@@ -120,6 +120,9 @@ pub(super) fn task_prelude(out: &mut String, t: &TaskSpec) {
     );
     let _ = writeln!(out, "const OBS_SLOT = array<u32, 16>({});", t.obs_slot.iter().map(|s| u(*s)).collect::<Vec<_>>().join(", "));
     let _ = writeln!(out, "const OBS_FACTOR = array<f32, 16>({});", lits(&t.obs_factor));
+    let _ = writeln!(out, "const OBS_MINUS = array<u32, 16>({});", t.obs_minus.iter().map(|s| u(*s)).collect::<Vec<_>>().join(", "));
+    let _ = writeln!(out, "const OBS_MINUS_ON = array<f32, 16>({});", lits(&t.obs_minus_on));
+    let _ = writeln!(out, "const OBS_WRAP: u32 = {}u;", t.obs_wrap);
     let _ = writeln!(out, "const OBS_LO = array<f32, 16>({});", lits(&t.obs_lo));
     let _ = writeln!(out, "const OBS_HI = array<f32, 16>({});", lits(&t.obs_hi));
     let col = |f: fn(&Action) -> f32| lits(&t.tableau.iter().map(f).collect::<Vec<_>>());
@@ -145,8 +148,9 @@ pub(super) fn task_prelude(out: &mut String, t: &TaskSpec) {
         ("COST_SHAPING_W", t.shaping_weight),
         ("COST_SHAPING_TAU", t.shaping_tau),
         ("COST_SHAPING_MACH_W", t.shaping_mach_w),
-        ("TASK_TARGET_H", t.target_h),
-        ("TASK_TARGET_M", t.target_m),
+        ("COST_CAPTURE_BONUS", t.capture_bonus),
+        ("TASK_CAPTURE_H", t.capture_h),
+        ("TASK_CAPTURE_M", t.capture_m),
         ("TASK_START_H", t.start_h),
         ("TASK_START_M", t.start_m),
     ] {

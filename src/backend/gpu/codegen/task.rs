@@ -9,6 +9,11 @@ use crate::task::actions::Action;
 #[derive(Debug, Clone, PartialEq)]
 pub struct TaskSpec {
     pub obs_slot: [u32; 16],
+    /// The slot subtracted from each input (for errors to the targets) and whether it is.
+    pub obs_minus: [u32; 16],
+    pub obs_minus_on: [f32; 16],
+    /// The input wrapped to (−180°, 180°] (16: none).
+    pub obs_wrap: u32,
     pub obs_factor: [f32; 16],
     pub obs_lo: [f32; 16],
     pub obs_hi: [f32; 16],
@@ -33,8 +38,10 @@ pub struct TaskSpec {
     pub shaping_weight: f32,
     pub shaping_tau: f32,
     pub shaping_mach_w: f32,
-    pub target_h: f32,
-    pub target_m: f32,
+    /// Capture bonus (reward units) and the capture tolerances (ft, Mach).
+    pub capture_bonus: f32,
+    pub capture_h: f32,
+    pub capture_m: f32,
     pub start_h: f32,
     pub start_m: f32,
 }
@@ -44,6 +51,9 @@ impl TaskSpec {
     pub fn none() -> Self {
         TaskSpec {
             obs_slot: [0; 16],
+            obs_minus: [0; 16],
+            obs_minus_on: [0.0; 16],
+            obs_wrap: 16,
             obs_factor: [1.0; 16],
             obs_lo: [-1.0; 16],
             obs_hi: [1.0; 16],
@@ -65,8 +75,9 @@ impl TaskSpec {
             shaping_weight: 0.0,
             shaping_tau: 0.0,
             shaping_mach_w: 0.0,
-            target_h: 0.0,
-            target_m: 0.0,
+            capture_bonus: 0.0,
+            capture_h: 0.0,
+            capture_m: 0.0,
             start_h: 0.0,
             start_m: 0.0,
         }
@@ -75,15 +86,12 @@ impl TaskSpec {
     /// The task of a training set-up, for agents of up to `hidden_max` hidden nodes.
     pub fn from_world(world: &crate::task::World, hidden_max: usize) -> Self {
         use crate::task::config::CostKind;
-        use crate::task::observation::VARIABLES;
-        let m = &world.model;
         let ranges = world.observer.ranges();
         let mut t = TaskSpec::none();
-        for (i, v) in VARIABLES.iter().enumerate() {
-            t.obs_slot[i] = m.slot(v.property).unwrap_or(crate::fdm::props::b::SIM_TIME);
-            t.obs_factor[i] = v.factor;
-            t.obs_lo[i] = ranges[i][0];
-            t.obs_hi[i] = ranges[i][1];
+        (t.obs_slot, t.obs_minus, t.obs_minus_on, t.obs_factor, t.obs_wrap) = world.observer.layout();
+        for (i, r) in ranges.iter().enumerate() {
+            t.obs_lo[i] = r[0];
+            t.obs_hi[i] = r[1];
         }
         t.tableau = world.tableau.clone();
         t.hidden_max = hidden_max.max(1) as u32;
@@ -110,9 +118,10 @@ impl TaskSpec {
         t.shaping_weight = c.shaping_weight as f32;
         t.shaping_tau = c.shaping_lookahead_s as f32;
         t.shaping_mach_w = c.shaping_mach_weight as f32;
+        t.capture_bonus = c.capture_bonus as f32;
         let task = &world.task;
-        t.target_h = task.target_altitude_ft as f32;
-        t.target_m = task.target_mach as f32;
+        t.capture_h = task.capture_altitude_ft as f32;
+        t.capture_m = task.capture_mach as f32;
         t.start_h = task.start_altitude_ft as f32;
         t.start_m = task.start_mach as f32;
         t
