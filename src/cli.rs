@@ -78,7 +78,8 @@ pub enum Command {
 /// `--set` overrides, in order.
 #[derive(Debug, Clone, Default, Args)]
 pub struct ConfigLayers {
-    /// A TOML config (default: the embedded default, configs/default.toml).
+    /// A TOML config (default: the embedded preset configs/scratch-x31a.toml, over the built-in
+    /// defaults of configs/default.toml).
     #[arg(long)]
     pub config: Option<PathBuf>,
     /// Overrides as one flat JSON object of dotted keys, inline or a file (Optuna's `ask`

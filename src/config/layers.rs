@@ -1,20 +1,26 @@
 //! The one layer order of a training configuration, for `ftma train`, `ftma eval`, sweeps and
-//! `ftma config show` alike: the built-in defaults < a TOML file (or the embedded
-//! configs/default.toml) < `--params-json` keys < `--set key=value` overrides.
+//! `ftma config show` alike: the built-in defaults (configs/default.toml) < a TOML file (or,
+//! without one, the embedded default preset configs/scratch-x31a.toml) < `--params-json`
+//! keys < `--set key=value` overrides.
 
 use super::params_json;
 use super::train_config::TrainConfig;
 use crate::error::Error;
 use std::path::PathBuf;
 
-/// The embedded default configuration (configs/default.toml, which lists every key).
+/// The embedded default configuration (configs/default.toml, which lists every key with its
+/// built-in default: the seed paper's settings).
 pub const DEFAULT_CONFIG: &str = include_str!("../../configs/default.toml");
+
+/// The preset a run without `--config` uses, over the built-in defaults: the from-scratch
+/// method on the X-31A-class aircraft (its name as reported, and its text).
+pub const DEFAULT_PRESET: (&str, &str) = ("configs/scratch-x31a.toml (embedded)", include_str!("../../configs/scratch-x31a.toml"));
 
 /// Where a training configuration comes from (the library's form of the `--config`,
 /// `--params-json` and `--set` flags).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Layers {
-    /// A TOML config file (default: none, the embedded configs/default.toml).
+    /// A TOML config file (default: none, the embedded [`DEFAULT_PRESET`]).
     pub file: Option<PathBuf>,
     /// Overrides as one flat JSON object of dotted keys, inline or a file (default: none).
     pub params_json: Option<String>,
@@ -23,11 +29,11 @@ pub struct Layers {
 }
 
 impl Layers {
-    /// The config file's name and text: [`Layers::file`], else the embedded default.
+    /// The config file's name and text: [`Layers::file`], else the embedded default preset.
     pub fn file_text(&self) -> Result<(String, String), Error> {
         Ok(match &self.file {
             Some(p) => (p.display().to_string(), std::fs::read_to_string(p).map_err(|e| Error::io(p, e))?),
-            None => ("configs/default.toml (embedded)".to_string(), DEFAULT_CONFIG.to_string()),
+            None => (DEFAULT_PRESET.0.to_string(), DEFAULT_PRESET.1.to_string()),
         })
     }
 

@@ -19,7 +19,7 @@ mod train_config;
 
 pub use envelope::EnvelopeConfig;
 pub use es::{EsConfig, EsFitness};
-pub use layers::{Layers, DEFAULT_CONFIG};
+pub use layers::{Layers, DEFAULT_CONFIG, DEFAULT_PRESET};
 pub use pbt::PbtConfig;
 pub use pqn::PqnConfig;
 pub use sections::{AircraftConfig, Algorithm, EvalConfig, LearningConfig, NetworkConfig, PolicyConfig, Targets};

@@ -185,6 +185,12 @@ impl TrainConfig {
         if !(self.cost.shaping_lookahead_s >= 0.0 && self.cost.shaping_lookahead_s.is_finite()) {
             return bad("cost.shaping_lookahead_s", format!("{} must be a finite number >= 0", self.cost.shaping_lookahead_s));
         }
+        if !self.cost.capture_bonus.is_finite() {
+            return bad("cost.capture_bonus", format!("{} must be a finite number", self.cost.capture_bonus));
+        }
+        if !(self.cost.capture_bonus_fraction > 0.0 && self.cost.capture_bonus_fraction <= 1.0) {
+            return bad("cost.capture_bonus_fraction", format!("{} is outside (0, 1]", self.cost.capture_bonus_fraction));
+        }
         if self.cost.h_tol_ft <= 0.0 || self.cost.m_tol <= 0.0 {
             return bad("cost.h_tol_ft", "tolerances must be > 0".into());
         }

@@ -237,7 +237,7 @@ impl Plan {
                     std::fs::read_to_string(&p).map_err(|e| Error::Config(format!("{file}: base: cannot read {}: {e}", p.display())))?;
                 (p.display().to_string(), text)
             }
-            None => ("configs/default.toml (embedded)".to_string(), crate::config::DEFAULT_CONFIG.to_string()),
+            None => (crate::config::DEFAULT_PRESET.0.to_string(), crate::config::DEFAULT_PRESET.1.to_string()),
         };
         let base = TrainConfig::resolve(Some((&base_name, &base_text)), &[]).map_err(|e| Error::Config(format!("{file}: base: {e}")))?;
         // Each parameter alone first, so an unknown key or a bad value names the parameter.

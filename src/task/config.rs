@@ -100,6 +100,9 @@ pub struct CostConfig {
     /// own success criterion). Carried with the shaping term, outside the task's return
     /// (default: 0, none).
     pub capture_bonus: f64,
+    /// The capture bonus is paid inside this fraction of the capture tolerances (default:
+    /// 1, the tolerances themselves; below 1 it asks for a margin inside them).
+    pub capture_bonus_fraction: f64,
 }
 
 impl Default for CostConfig {
@@ -117,6 +120,7 @@ impl Default for CostConfig {
             shaping_lookahead_s: 0.0,
             shaping_mach_weight: 0.0,
             capture_bonus: 0.0,
+            capture_bonus_fraction: 1.0,
         }
     }
 }

@@ -26,7 +26,8 @@ pub struct Cost {
     pub target_m: f64,
     pub start_h: f64,
     pub start_m: f64,
-    /// The capture tolerances (ft, Mach) of the capture bonus.
+    /// The tolerances (ft, Mach) of the capture bonus (the capture tolerances ×
+    /// `capture_bonus_fraction`).
     pub capture: [f64; 2],
     integral: f64,
 }
@@ -39,7 +40,7 @@ impl Cost {
             target_m: task.target_mach,
             start_h: task.start_altitude_ft,
             start_m: task.start_mach,
-            capture: [task.capture_altitude_ft, task.capture_mach],
+            capture: [task.capture_altitude_ft * cfg.capture_bonus_fraction, task.capture_mach * cfg.capture_bonus_fraction],
             integral: 0.0,
         }
     }
@@ -102,7 +103,7 @@ impl Cost {
     }
 
     /// The capture bonus of a state (reward units): `cost.capture_bonus` inside both
-    /// capture tolerances of the targets, else 0.
+    /// bonus tolerances of the targets, else 0.
     pub fn bonus(&self, s: &CostState) -> f64 {
         let inside = (s.h_ft as f64 - self.target_h).abs() < self.capture[0] && (s.mach as f64 - self.target_m).abs() < self.capture[1];
         if inside {
@@ -160,5 +161,11 @@ mod tests {
         assert_eq!(c.bonus(&at(10_101.0, 0.65)), 0.0);
         assert_eq!(c.bonus(&at(10_000.0, 0.656)), 0.0);
         assert_eq!(Cost::new(&CostConfig::default(), &TaskConfig::default()).to([10_000.0, 0.65]).bonus(&at(10_000.0, 0.65)), 0.0);
+        // At half the tolerances: 50 ft and 0.0025.
+        let half = CostConfig { capture_bonus: 0.25, capture_bonus_fraction: 0.5, ..Default::default() };
+        let c = Cost::new(&half, &TaskConfig::default()).to([10_000.0, 0.65]);
+        assert_eq!(c.bonus(&at(10_049.0, 0.6524)), 0.25);
+        assert_eq!(c.bonus(&at(10_051.0, 0.65)), 0.0);
+        assert_eq!(c.bonus(&at(10_000.0, 0.6526)), 0.0);
     }
 }

@@ -96,7 +96,9 @@ fn pqn_train_reports_its_batches_and_no_teacher() {
 
 #[test]
 fn layer_norm_needs_the_batch_learner() {
-    let o = Command::new(FTMA).args(["train", "--set", "network.layer_norm=true", "--set", "trials=1", "--quiet"]).output().unwrap();
+    // The smoke config is the paper's learner (the built-in defaults).
+    let o =
+        Command::new(FTMA).arg("train").args(common::smoke_args(&["network.layer_norm=true", "trials=1"])).arg("--quiet").output().unwrap();
     assert_eq!(o.status.code(), Some(3), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(String::from_utf8_lossy(&o.stderr).contains("network.layer_norm"));
 }

@@ -38,7 +38,7 @@ pub struct TaskSpec {
     pub shaping_weight: f32,
     pub shaping_tau: f32,
     pub shaping_mach_w: f32,
-    /// Capture bonus (reward units) and the capture tolerances (ft, Mach).
+    /// Capture bonus (reward units) and its tolerances (ft, Mach).
     pub capture_bonus: f32,
     pub capture_h: f32,
     pub capture_m: f32,
@@ -120,8 +120,8 @@ impl TaskSpec {
         t.shaping_mach_w = c.shaping_mach_weight as f32;
         t.capture_bonus = c.capture_bonus as f32;
         let task = &world.task;
-        t.capture_h = task.capture_altitude_ft as f32;
-        t.capture_m = task.capture_mach as f32;
+        t.capture_h = (task.capture_altitude_ft * c.capture_bonus_fraction) as f32;
+        t.capture_m = (task.capture_mach * c.capture_bonus_fraction) as f32;
         t.start_h = task.start_altitude_ft as f32;
         t.start_m = task.start_mach as f32;
         t
