@@ -73,6 +73,39 @@ pub fn trace_into(net: &QNet, x: &[f32], t: &mut Trace) {
     net.output_into(&t.hidden, &mut t.q);
 }
 
+/// `net`'s input weights transposed: `out[i × hidden + j]` = `w1[j × (inputs + 1) + i]`, so
+/// the batch learner's forward pass runs over the hidden nodes in SIMD lanes.
+pub fn transpose_w1(net: &QNet, out: &mut Vec<f32>) {
+    let (ni, nh) = (net.inputs + 1, net.hidden);
+    out.clear();
+    out.resize(ni * nh, 0.0);
+    for j in 0..nh {
+        for i in 0..ni {
+            out[i * nh + j] = net.w1[j * ni + i];
+        }
+    }
+}
+
+/// [`trace_into`] from the transposed input weights `w1t` ([`transpose_w1`] of `net`): each
+/// hidden node's pre-activation sums its terms in the same order as `QNet::forward` (the
+/// bias, then inputs 0, 1, …), so the values are bit for bit the same, but the loop over the
+/// hidden nodes is innermost and contiguous (vectorised).
+pub fn trace_into_transposed(net: &QNet, w1t: &[f32], x: &[f32], t: &mut Trace) {
+    let nh = net.hidden;
+    t.s_hat.clear();
+    t.s_hat.extend(w1t[net.inputs * nh..(net.inputs + 1) * nh].iter().map(|w| -w));
+    for i in 0..net.inputs {
+        let xi = x[i];
+        for (s, w) in t.s_hat.iter_mut().zip(&w1t[i * nh..(i + 1) * nh]) {
+            *s += w * xi;
+        }
+    }
+    t.inv_sigma = if net.layer_norm { normalise(&mut t.s_hat) } else { 1.0 };
+    t.hidden.clear();
+    t.hidden.extend(t.s_hat.iter().map(|s| bipolar(*s)));
+    net.output_into(&t.hidden, &mut t.q);
+}
+
 /// Adds the gradient of Σ_k `dq[k]` · Q_k(`x`) (the trace `t` of `x`) to `g`; masked input
 /// weights get none.
 pub fn accumulate(net: &QNet, x: &[f32], t: &Trace, dq: &[f32], g: &mut Grads) {
@@ -105,12 +138,14 @@ pub fn accumulate(net: &QNet, x: &[f32], t: &Trace, dq: &[f32], g: &mut Grads) {
             ds[j] = t.inv_sigma * (ds[j] - mean_d - t.s_hat[j] * mean_ds);
         }
     }
+    // Branch-free over each row (a masked weight's gradient stays +0), so it vectorises.
+    let bias = [-1.0f32];
     for j in 0..net.hidden {
         let row = j * ni;
-        for i in 0..ni {
-            if net.mask[row + i] {
-                g.w1[row + i] += ds[j] * if i < net.inputs { x[i] } else { -1.0 };
-            }
+        let d = ds[j];
+        let xs = x[..net.inputs].iter().chain(&bias);
+        for ((gw, &m), &xi) in g.w1[row..row + ni].iter_mut().zip(&net.mask[row..row + ni]).zip(xs) {
+            *gw += if m { d * xi } else { 0.0 };
         }
     }
 }
@@ -141,6 +176,11 @@ mod tests {
             let dq = [0.5, -1.0, 0.25];
             let t = trace(&n, &x);
             assert_eq!(t.q, n.forward(&x).q);
+            let mut w1t = vec![];
+            transpose_w1(&n, &mut w1t);
+            let mut tt = trace(&n, &[0.0; 6]);
+            trace_into_transposed(&n, &w1t, &x, &mut tt);
+            assert_eq!(tt, t, "the transposed pass is bit for bit the same");
             let mut g = Grads::zeros(&n);
             accumulate(&n, &x, &t, &dq, &mut g);
             let f = |m: &QNet| m.forward(&x).q.iter().zip(&dq).map(|(q, d)| q * d).sum::<f32>();

@@ -9,7 +9,7 @@
 #![allow(clippy::needless_range_loop, reason = "index loops mirror the head's equations")]
 
 use crate::agent::adam::{Adam, AdamParams};
-use crate::agent::backprop::{accumulate, trace, trace_into, Grads};
+use crate::agent::backprop::{accumulate, trace, trace_into_transposed, transpose_w1, Grads};
 use crate::agent::network::QNet;
 use crate::rng::{Below, Pcg32};
 use rand::Rng;
@@ -210,6 +210,7 @@ pub fn update(net: &mut QNet, state: &mut PqnState, samples: &[Sample], p: &Upda
     let mut g = Grads::zeros(net);
     let mut dq = vec![0.0f32; net.outputs];
     let mut t = trace(net, samples[0].x);
+    let mut w1t = Vec::new();
     let nh = net.hidden + 1;
     for _ in 0..p.epochs {
         for i in (1..n).rev() {
@@ -217,11 +218,12 @@ pub fn update(net: &mut QNet, state: &mut PqnState, samples: &[Sample], p: &Upda
         }
         for chunk in order.chunks(p.minibatch.max(1)) {
             g.clear();
+            transpose_w1(net, &mut w1t);
             let b = chunk.len() as f32;
             let mut loss = 0.0f64;
             for &i in chunk {
                 let s = &samples[i];
-                trace_into(net, s.x, &mut t);
+                trace_into_transposed(net, &w1t, s.x, &mut t);
                 let err = t.q[s.action] - s.target;
                 loss += 0.5 * (err as f64) * (err as f64);
                 dq.iter_mut().for_each(|d| *d = 0.0);
