@@ -7,7 +7,9 @@ Per run (its summary.json, metrics.jsonl and learning.jsonl): evaluation flights
 agents ("seeds") capturing at least 4 of their 5 evaluation flights, the evaluation's mean
 task return (no shaping term) against the proportional controller's on the same starts, the
 fraction of agents whose greedy training flight captured over the last 10% of the trials,
-the median trial of an agent's first greedy capture, training flights per agent, wall time.
+the median trial of an agent's first greedy capture, with a training envelope the held-out
+grid's captured fraction (agents; the controller's in parentheses), training flights per
+agent, wall time.
 """
 import json
 import statistics
@@ -38,9 +40,11 @@ def one(label, run):
             first[r["agent"]] = r["trial"]
     first_txt = f"{statistics.median(first.values()):.0f} ({len(first)}/{len(per)})" if first else f"— (0/{len(per)})"
     captured = sum(1 for r in ev if r["captured"])
+    grid = s.get("eval_grid_captured_fraction")
+    grid_txt = f"{grid:.0%} ({s['baseline_pcontrol_grid_captured_fraction']:.0%})" if grid is not None else "—"
     return (
         f"| {label} | {captured} of {len(ev)} | {seeds_ok} of {len(per)} | {s['eval_task_return_mean']:.3f} | "
-        f"{s['baseline_pcontrol_task_return']:.3f} | {greedy_tail:.2f} | {first_txt} | "
+        f"{s['baseline_pcontrol_task_return']:.3f} | {greedy_tail:.2f} | {first_txt} | {grid_txt} | "
         f"{s['training_flights_per_agent']:,} | {s['wall_s']:.0f} s |"
     )
 
@@ -48,8 +52,8 @@ def one(label, run):
 def main():
     if len(sys.argv) < 2:
         sys.exit(__doc__)
-    print("| variant | eval flights captured | seeds ≥ 4 of 5 | eval task return | P-controller | greedy capture, last 10% | first capture (trial, median) | flights per agent | wall |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| variant | eval flights captured | seeds ≥ 4 of 5 | eval task return | P-controller | greedy capture, last 10% | first capture (trial, median) | held-out grid captured (P) | flights per agent | wall |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for arg in sys.argv[1:]:
         label, _, run = arg.partition("=")
         try:

@@ -163,6 +163,19 @@ mod tests {
     use super::*;
 
     #[test]
+    fn without_a_file_a_run_uses_the_from_scratch_preset_over_the_defaults() {
+        let c = Layers::default().resolve(&[]).unwrap();
+        assert_eq!(c.learning.algorithm, crate::config::Algorithm::Pqn);
+        assert!(c.envelope.enabled && c.observation.sees_targets());
+        assert_eq!((c.agents, c.trials, c.cost.capture_bonus), (8, 300, 0.03));
+        // Keys the preset leaves alone keep the built-in defaults.
+        let mut task = TrainConfig::default().task;
+        task.decision_hz = 2.0;
+        assert_eq!(c.task, task);
+        assert_eq!(Layers::default().file_text().unwrap().0, "configs/scratch-x31a.toml (embedded)");
+    }
+
+    #[test]
     fn a_bad_enum_value_names_its_key_and_the_allowed_values() {
         let e = TrainConfig::resolve(None, &["learning.algorithm=ppo".into()]).unwrap_err().to_string();
         assert!(e.contains("learning.algorithm") && e.contains("qlambda") && e.contains("es"), "{e}");
