@@ -4,7 +4,8 @@
 //! dashed line; the fraction of agents whose greedy flight captured, and the exploring
 //! flights' crash fraction), and with population-based training `lineage` from pbt.jsonl
 //! (one arrow per copy, from the agent copied to the agent replaced, at its trial; each
-//! agent's learning rate after each copy).
+//! agent's learning rate after each copy), and with a training envelope `grid`
+//! (`report::grid_plot`).
 
 use crate::error::Error;
 use crate::report::figure::{quantile, Figure, Lines, Panel, Series, PALETTE};
@@ -165,6 +166,9 @@ pub fn plot_batch(dir: &Path, out: &Path) -> Result<Vec<PathBuf>, Error> {
     }
     if let Some(f) = lineage_figure(dir)? {
         written.extend(f.save(out, "lineage")?);
+    }
+    if let Some(f) = crate::report::grid_plot::grid_figure(dir)? {
+        written.extend(f.save(out, "grid")?);
     }
     Ok(written)
 }

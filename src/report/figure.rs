@@ -102,6 +102,8 @@ pub struct Heat {
     pub cells: Vec<Vec<f64>>,
     /// Whether a high value is good (bright) or bad.
     pub high_is_good: bool,
+    /// The values the colour scale spans (default: none, the cells' own range).
+    pub scale: Option<(f64, f64)>,
 }
 
 /// One panel.
@@ -374,7 +376,7 @@ fn draw_heat<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heat) -> R {
         .axis_desc_style(("sans-serif", 14))
         .draw()
         .map_err(s)?;
-    let (lo, hi) = range(h.cells.iter().flatten().copied(), 0.0);
+    let (lo, hi) = h.scale.unwrap_or_else(|| range(h.cells.iter().flatten().copied(), 0.0));
     for (yi, row) in h.cells.iter().enumerate() {
         for (xi, v) in row.iter().enumerate() {
             let (x, y) = (xi as f64, yi as f64);

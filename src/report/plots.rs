@@ -362,6 +362,7 @@ pub fn plot_sweep(dir: &Path, out: &Path) -> Result<Vec<PathBuf>, Error> {
                     y_cats: ly.clone(),
                     cells: grid(m),
                     high_is_good: good,
+                    scale: None,
                 })
             };
             written.extend(

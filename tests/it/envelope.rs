@@ -68,6 +68,10 @@ fn an_envelope_run_flies_the_grid_and_its_policy_is_served_other_targets() {
     };
     assert_eq!(s["eval_grid_captured_fraction"].as_f64().unwrap(), frac(&|p| p != "pcontrol"));
     assert_eq!(s["baseline_pcontrol_grid_captured_fraction"].as_f64().unwrap(), frac(&|p| p == "pcontrol"));
+    // `ftma plot` draws the grid.
+    let p = Command::new(FTMA).arg("plot").arg(&out).arg("--out").arg(out.join("plots")).output().unwrap();
+    assert!(p.status.success(), "{}", String::from_utf8_lossy(&p.stderr));
+    assert!(out.join("plots/grid.png").is_file() && out.join("plots/grid.svg").is_file());
     // The policy sees its targets, so `ftma eval` may fly it to others.
     let ck = out.join("checkpoints/agent000.safetensors");
     let e = Command::new(FTMA)
