@@ -165,7 +165,7 @@ mod tests {
     #[test]
     fn without_a_file_a_run_uses_the_from_scratch_preset_over_the_defaults() {
         let c = Layers::default().resolve(&[]).unwrap();
-        assert_eq!(c.learning.algorithm, crate::config::Algorithm::Pqn);
+        assert_eq!(c.learning.algorithm, super::super::sections::Algorithm::Pqn);
         assert!(c.envelope.enabled && c.observation.sees_targets());
         assert_eq!((c.agents, c.trials, c.cost.capture_bonus), (8, 300, 0.03));
         // Keys the preset leaves alone keep the built-in defaults.
