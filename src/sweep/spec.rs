@@ -3,7 +3,7 @@
 //! bad spec fails before anything flies, with an error that names the key.
 //!
 //! ```toml
-//! base = "../smoke.toml"        # a train config, relative to this file (default: the embedded default)
+//! base = "../smoke.toml"        # a train config, relative to this file (default: the embedded default preset, configs/scratch-x31a.toml)
 //! name = "lr-lambda"            # optional
 //! method = "grid"               # grid | random (default: grid)
 //! repeats = 4                   # seeds per point (default: 1)
@@ -54,7 +54,7 @@ pub struct Parameter {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Spec {
     /// The base train config as written (relative to the spec file), or None for the
-    /// embedded default.
+    /// embedded default preset (configs/scratch-x31a.toml).
     pub base: Option<String>,
     pub name: Option<String>,
     pub method: Method,
