@@ -18,6 +18,13 @@ pub struct CostState {
     pub t: f32,
 }
 
+/// Whether altitude `h_ft` and Mach `mach` are inside the tolerances `tol` (ft, Mach) of the
+/// targets `target` (ft, Mach): the capture test of the metrics and of the capture bonus
+/// (shaders/cost.wgsl `capture_bonus` is its twin).
+pub fn inside(h_ft: f32, mach: f32, target: [f64; 2], tol: [f64; 2]) -> bool {
+    (h_ft as f64 - target[0]).abs() < tol[0] && (mach as f64 - target[1]).abs() < tol[1]
+}
+
 /// A cost function with its running state (the integral term).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Cost {
@@ -105,8 +112,7 @@ impl Cost {
     /// The capture bonus of a state (reward units): `cost.capture_bonus` inside both
     /// bonus tolerances of the targets, else 0.
     pub fn bonus(&self, s: &CostState) -> f64 {
-        let inside = (s.h_ft as f64 - self.target_h).abs() < self.capture[0] && (s.mach as f64 - self.target_m).abs() < self.capture[1];
-        if inside {
+        if inside(s.h_ft, s.mach, [self.target_h, self.target_m], self.capture) {
             self.cfg.capture_bonus
         } else {
             0.0

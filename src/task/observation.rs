@@ -92,9 +92,8 @@ pub fn paper_inputs() -> Vec<String> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Observer {
     slots: [Slot; N],
-    /// The slot subtracted (with `minus_on` 1) for an error input; 0 and off otherwise.
-    minus: [Slot; N],
-    minus_on: [f32; N],
+    /// The slot subtracted for an error input.
+    minus: [Option<Slot>; N],
     factor: [f32; N],
     lo: [f32; N],
     hi: [f32; N],
@@ -108,17 +107,13 @@ impl Observer {
     /// variable name.
     pub fn new(model: &Model, inputs: &[String], overrides: &BTreeMap<String, [f64; 2]>) -> Self {
         let mut slots = [b::SIM_TIME; N];
-        let mut minus = [b::SIM_TIME; N];
-        let mut minus_on = [0.0; N];
+        let mut minus = [None; N];
         let (mut lo, mut hi, mut factor) = ([-1.0; N], [1.0; N], [0.0; N]);
         let mut wrap = None;
         for (i, name) in inputs.iter().take(N).enumerate() {
             let Some(v) = variable(name) else { continue };
             slots[i] = model.slot(v.property).unwrap_or(b::SIM_TIME);
-            if let Some(m) = v.minus {
-                minus[i] = model.slot(m).unwrap_or(b::SIM_TIME);
-                minus_on[i] = 1.0;
-            }
+            minus[i] = v.minus.map(|m| model.slot(m).unwrap_or(b::SIM_TIME));
             let r = overrides.get(v.name).map(|r| [r[0] as f32, r[1] as f32]).unwrap_or(v.range);
             lo[i] = r[0];
             hi[i] = r[1];
@@ -127,14 +122,17 @@ impl Observer {
                 wrap = Some(i);
             }
         }
-        Observer { slots, minus, minus_on, factor, lo, hi, wrap }
+        Observer { slots, minus, factor, lo, hi, wrap }
     }
 
     /// The variables in their units (deg, ft, ft/s, deg/s, normalised controls).
     pub fn raw(&self, batch: &Batch, inst: usize) -> [f32; N] {
         let mut x = [0.0; N];
         for i in 0..N {
-            x[i] = batch.get(self.slots[i], inst) * self.factor[i] - self.minus_on[i] * batch.get(self.minus[i], inst);
+            x[i] = batch.get(self.slots[i], inst) * self.factor[i];
+            if let Some(m) = self.minus[i] {
+                x[i] -= batch.get(m, inst);
+            }
         }
         if let Some(k) = self.wrap {
             if x[k] > 180.0 {
@@ -147,7 +145,9 @@ impl Observer {
     /// Per input: the slot read, the slot subtracted and whether it is, the factor, and the
     /// index of the wrapped input (16 when none), for the GPU's twin.
     pub fn layout(&self) -> ([Slot; N], [Slot; N], [f32; N], [f32; N], u32) {
-        (self.slots, self.minus, self.minus_on, self.factor, self.wrap.map_or(N as u32, |k| k as u32))
+        let minus = self.minus.map(|m| m.unwrap_or(b::SIM_TIME));
+        let minus_on = self.minus.map(|m| if m.is_some() { 1.0 } else { 0.0 });
+        (self.slots, minus, minus_on, self.factor, self.wrap.map_or(N as u32, |k| k as u32))
     }
 
     /// Raw values scaled to [-1, 1] (clamped).
@@ -171,8 +171,7 @@ mod tests {
 
     #[test]
     fn scaling_clamps_and_wraps_heading() {
-        let o =
-            Observer { slots: [0; N], minus: [0; N], minus_on: [0.0; N], factor: [1.0; N], lo: [-1.0; N], hi: [1.0; N], wrap: Some(13) };
+        let o = Observer { slots: [0; N], minus: [None; N], factor: [1.0; N], lo: [-1.0; N], hi: [1.0; N], wrap: Some(13) };
         let mut raw = [0.0; N];
         raw[0] = 0.5;
         raw[1] = 3.0;

@@ -44,6 +44,7 @@ pub struct GridResult {
 /// Flies the grid (agents on `rollout`, the controller on the CPU executor).
 pub fn fly_grid(setup: &Setup, agents: &[Agent], rollout: &mut dyn Rollout) -> Result<GridResult, Error> {
     let cfg = &setup.cfg;
+    let deltas = cfg.envelope.grid();
     let targets = grid_targets(&cfg.envelope, &cfg.task);
     let pairs = targets.len();
     let world = setup.world.with_pairs(vec![setup.world.starts[0].clone(); pairs], targets.clone());
@@ -56,8 +57,8 @@ pub fn fly_grid(setup: &Setup, agents: &[Agent], rollout: &mut dyn Rollout) -> R
             pilot,
             target_altitude_ft: targets[k][0],
             target_mach: targets[k][1],
-            delta_altitude_ft: targets[k][0] - cfg.task.start_altitude_ft,
-            delta_mach: targets[k][1] - cfg.task.start_mach,
+            delta_altitude_ft: deltas[k][0],
+            delta_mach: deltas[k][1],
             end: m.end,
             captured: m.captured,
             final_abs_dh_ft: m.final_abs_dh_ft,

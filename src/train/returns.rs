@@ -4,6 +4,7 @@
 
 use crate::backend::{Episode, Step};
 use crate::stats::{mean, median};
+use crate::task::cost::inside;
 use crate::task::termination::End;
 use crate::train::metrics::TrialMetrics;
 use crate::train::setup::Setup;
@@ -45,8 +46,7 @@ pub fn flight_metrics(setup: &Setup, sc: &Scales, ep: &Episode, agent: usize, tr
     let t = &setup.cfg.task;
     let dt = t.decision_dt();
     let [target_h, target_m] = ep.target;
-    let within =
-        |s: &Step| ((s.h_ft as f64 - target_h).abs() < t.capture_altitude_ft) && ((s.mach as f64 - target_m).abs() < t.capture_mach);
+    let within = |s: &Step| inside(s.h_ft, s.mach, ep.target, [t.capture_altitude_ft, t.capture_mach]);
     let last = ep.steps.last();
     let final_abs_dh_ft = last.map_or(f64::NAN, |s| (s.h_ft as f64 - target_h).abs());
     let final_abs_dmach = last.map_or(f64::NAN, |s| (s.mach as f64 - target_m).abs());

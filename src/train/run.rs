@@ -80,10 +80,7 @@ pub fn evaluate_and_summarise(
     }
     let grid = if cfg.envelope.enabled { Some(crate::train::grid::fly_grid(setup, agents, rollout)?) } else { None };
     if let (Some(out), Some(g)) = (out, &grid) {
-        let path = out.join("grid.jsonl");
-        let lines: Result<Vec<String>, _> = g.rows.iter().map(serde_json::to_string).collect();
-        let lines = lines.map_err(|e| Error::Serialize { what: path.display().to_string(), message: e.to_string() })?;
-        crate::store::write_atomic(&path, &(lines.join("\n") + "\n"))?;
+        crate::store::write_jsonl(&out.join("grid.jsonl"), &g.rows)?;
     }
     let per_agent = |f: &dyn Fn(&TrialMetrics) -> f64, first: bool| -> f64 {
         let p = agents.len();

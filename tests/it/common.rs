@@ -32,6 +32,20 @@ pub fn smoke_args(sets: &[&str]) -> Vec<String> {
     v
 }
 
+/// `ftma train` of the smoke config with `sets` on the CPU executor into `out`: its JSON
+/// summary (panics with stderr when the run fails).
+pub fn train_smoke_json(sets: &[&str], out: &Path) -> serde_json::Value {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_ftma"))
+        .arg("train")
+        .args(smoke_args(sets))
+        .args(["--backend", "cpu", "--json", "--quiet", "--out"])
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
 /// Repository root.
 pub fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

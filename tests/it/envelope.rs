@@ -34,22 +34,10 @@ fn sets() -> Vec<&'static str> {
     v
 }
 
-fn args(sets: &[&str]) -> Vec<String> {
-    common::smoke_args(sets)
-}
-
 #[test]
 fn an_envelope_run_flies_the_grid_and_its_policy_is_served_other_targets() {
     let out = tmp("train");
-    let o = Command::new(FTMA)
-        .arg("train")
-        .args(args(&sets()))
-        .args(["--backend", "cpu", "--json", "--quiet", "--out"])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let s = common::train_smoke_json(&sets(), &out);
     assert_eq!(s["eval_grid_pairs"], 4);
     let grid = std::fs::read_to_string(out.join("grid.jsonl")).unwrap();
     let rows: Vec<serde_json::Value> = grid.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
@@ -94,7 +82,9 @@ fn an_envelope_run_flies_the_grid_and_its_policy_is_served_other_targets() {
 
 #[test]
 fn bad_inputs_and_an_envelope_that_cannot_see_its_targets_are_refused_by_name() {
-    let run = |sets: &[&str]| Command::new(FTMA).arg("train").args(args(sets)).args(["--quiet", "--backend", "cpu"]).output().unwrap();
+    let run = |sets: &[&str]| {
+        Command::new(FTMA).arg("train").args(common::smoke_args(sets)).args(["--quiet", "--backend", "cpu"]).output().unwrap()
+    };
     let blind: Vec<&str> = sets().into_iter().filter(|s| !s.starts_with("observation.inputs")).collect();
     let o = run(&blind);
     assert_eq!(o.status.code(), Some(3));

@@ -39,15 +39,7 @@ fn smoke_args() -> Vec<String> {
 #[test]
 fn pqn_train_reports_its_batches_and_no_teacher() {
     let out = tmp("train");
-    let o = Command::new(FTMA)
-        .arg("train")
-        .args(smoke_args())
-        .args(["--backend", "cpu", "--json", "--quiet", "--out"])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let s = common::train_smoke_json(SETS, &out);
     assert_eq!(s["teacher_used"], false);
     assert_eq!(s["training_flights_per_agent"], 12, "3 trials × 4 flights");
     for k in ["eval_captured_fraction", "eval_agents_captured_fraction", "eval_task_return_mean", "baseline_pcontrol_task_return"] {
