@@ -1,9 +1,10 @@
 //! `ftma fly`'s loop, once for both executors: one instance flown frame by frame from its
 //! start, a controls schedule's rows written as they come into force, chosen properties
-//! recorded every `every`-th frame. The loop splits the flight into segments between
-//! schedule changes; an executor only writes a value and runs a segment (the CPU frame by
-//! frame, a GPU in dispatches of at most one simulated second). [`time_frames`] is the
-//! frame benchmark of `ftma bench fdm` on either.
+//! recorded every `every`-th frame and handed to a sink as they are recorded, so a flight of
+//! any length holds at most one chunk of rows ([`GPU_CHUNK_ROWS`]) in memory. The loop splits
+//! the flight into segments between schedule changes; an executor only writes a value and
+//! runs a segment (the CPU frame by frame, a GPU in dispatches of at most one simulated
+//! second). [`time_frames`] is the frame benchmark of `ftma bench fdm` on either.
 
 use crate::backend::Backend;
 use crate::error::Error;
@@ -12,18 +13,27 @@ use crate::fdm::inputs::Schedule;
 use crate::fdm::ir::{Model, Slot};
 use std::sync::Arc;
 
-/// What was recorded.
+/// Rows a GPU flight records on the device before they are read back and handed on (default
+/// 4,096: with 14 recorded properties, 224 KiB of device memory whatever the duration).
+pub const GPU_CHUNK_ROWS: usize = 4096;
+
+/// What a flight did (its rows went to the sink).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Recording {
-    /// (t, values) rows: t = 0, then every `every`-th frame.
-    pub rows: Vec<(f64, Vec<f32>)>,
+    /// Rows handed to the sink: t = 0, then one every `every`-th frame.
+    pub rows: usize,
     /// Frames flown.
     pub frames: usize,
     /// Whether the state became non-finite.
     pub diverged: bool,
-    /// Wall time of the frames (s), set-up and compilation excluded.
+    /// The time (s) of the first row holding a non-finite value, if any.
+    pub first_non_finite_t: Option<f64>,
+    /// Wall time of the frames and the sink (s), set-up and compilation excluded.
     pub wall_s: f64,
 }
+
+/// Where recorded rows go: called with (t in s, the recorded values) in time order.
+pub type RowSink<'a> = dyn FnMut(f64, &[f32]) -> Result<(), Error> + 'a;
 
 /// Flies `instances` copies of `state` (every slot of one instance of `model`) for `frames`
 /// frames on `backend`, with no schedule and nothing recorded; returns the wall time of the
@@ -43,19 +53,23 @@ pub fn time_frames(backend: &Backend, model: Arc<Model>, state: &[f32], instance
     }
 }
 
+/// A recorded row's values, handed on by an executor.
+type Emit<'a> = dyn FnMut(&[f32]) -> Result<(), Error> + 'a;
+
 /// One executor's part of the loop.
 trait Segments {
     /// Writes `value` to `slot` of the instance.
     fn write(&mut self, slot: Slot, value: f32);
-    /// Flies frames `done + 1 ..= done + n`, recording after every frame whose number is a
-    /// multiple of `every`.
-    fn run(&mut self, done: usize, n: usize, every: usize) -> Result<(), Error>;
-    /// The rows recorded (without t) and whether the state diverged.
-    fn finish(self: Box<Self>, frames: usize) -> Result<(Vec<Vec<f32>>, bool), Error>;
+    /// Flies frames `done + 1 ..= done + n`, emitting a row after every frame whose number is
+    /// a multiple of `every` (a GPU may hold rows back until its chunk is full).
+    fn run(&mut self, done: usize, n: usize, every: usize, emit: &mut Emit) -> Result<(), Error>;
+    /// Emits the rows held back and says whether the state diverged.
+    fn finish(self: Box<Self>, frames: usize, emit: &mut Emit) -> Result<bool, Error>;
 }
 
-/// Flies `start` (one instance) for `frames` frames on `backend` under `schedule`, recording
-/// `slots` at t = 0 and after every `every`-th frame.
+/// Flies `start` (one instance) for `frames` frames on `backend` under `schedule`, handing
+/// `slots`' values to `sink` at t = 0 and after every `every`-th frame. A sink error stops the
+/// flight and is returned.
 pub fn fly(
     backend: &Backend,
     start: Batch,
@@ -63,15 +77,27 @@ pub fn fly(
     frames: usize,
     every: usize,
     slots: &[Slot],
+    sink: &mut RowSink,
 ) -> Result<Recording, Error> {
     let first: Vec<f32> = slots.iter().map(|s| start.get(*s, 0)).collect();
     let changes = schedule.map(|s| s.changes(frames)).unwrap_or_default();
     let mut exec: Box<dyn Segments> = match backend {
-        Backend::Cpu => Box::new(CpuSegments { batch: start, slots: slots.to_vec(), rows: vec![] }),
+        Backend::Cpu => Box::new(CpuSegments { batch: start, slots: slots.to_vec() }),
         #[cfg(feature = "gpu")]
-        Backend::Gpu(ctx) => Box::new(gpu::GpuSegments::new(ctx.clone(), start, slots, frames / every)?),
+        Backend::Gpu(ctx) => Box::new(gpu::GpuSegments::new(ctx.clone(), start, slots, frames, every, GPU_CHUNK_ROWS)?),
     };
     let started = std::time::Instant::now();
+    let mut rows = 0usize;
+    let mut first_non_finite_t = None;
+    let mut emit = |values: &[f32]| -> Result<(), Error> {
+        let t = (rows * every) as f64 * DT as f64;
+        if first_non_finite_t.is_none() && values.iter().any(|v| !v.is_finite()) {
+            first_non_finite_t = Some(t);
+        }
+        rows += 1;
+        sink(t, values)
+    };
+    emit(&first)?;
     let mut done = 0;
     let mut next = 0;
     while done < frames {
@@ -87,21 +113,18 @@ pub fn fly(
         }
         let until = changes.get(next).map_or(frames, |&(frame, _)| frame - 1);
         let n = until.saturating_sub(done).max(1);
-        exec.run(done, n, every)?;
+        exec.run(done, n, every, &mut emit)?;
         done += n;
     }
-    let (recorded, diverged) = exec.finish(frames)?;
+    let diverged = exec.finish(frames, &mut emit)?;
     let wall_s = started.elapsed().as_secs_f64();
-    let mut rows = vec![(0.0, first)];
-    rows.extend(recorded.into_iter().enumerate().map(|(r, v)| (((r + 1) * every) as f64 * DT as f64, v)));
-    Ok(Recording { rows, frames, diverged, wall_s })
+    Ok(Recording { rows, frames, diverged, first_non_finite_t, wall_s })
 }
 
-/// The CPU executor: frames one at a time on the batch itself.
+/// The CPU executor: frames one at a time on the batch itself, each row emitted at once.
 struct CpuSegments {
     batch: Batch,
     slots: Vec<Slot>,
-    rows: Vec<Vec<f32>>,
 }
 
 impl Segments for CpuSegments {
@@ -109,28 +132,30 @@ impl Segments for CpuSegments {
         self.batch.set_all(slot, value);
     }
 
-    fn run(&mut self, done: usize, n: usize, every: usize) -> Result<(), Error> {
+    fn run(&mut self, done: usize, n: usize, every: usize, emit: &mut Emit) -> Result<(), Error> {
+        let mut row = Vec::with_capacity(self.slots.len());
         for k in done + 1..=done + n {
             self.batch.run(1, Mode::RUN);
             if k % every == 0 {
-                self.rows.push(self.slots.iter().map(|s| self.batch.get(*s, 0)).collect());
+                row.clear();
+                row.extend(self.slots.iter().map(|s| self.batch.get(*s, 0)));
+                emit(&row)?;
             }
         }
         Ok(())
     }
 
-    fn finish(self: Box<Self>, _frames: usize) -> Result<(Vec<Vec<f32>>, bool), Error> {
-        let diverged = !self.batch.diverged().is_empty();
-        Ok((self.rows, diverged))
+    fn finish(self: Box<Self>, _frames: usize, _emit: &mut Emit) -> Result<bool, Error> {
+        Ok(!self.batch.diverged().is_empty())
     }
 }
 
 #[cfg(feature = "gpu")]
 mod gpu {
     //! The GPU executor's part of the fly loop: the instance on the device, rows recorded
-    //! into the history buffer by `run_recorded`.
+    //! into a history buffer of one chunk by `run_recorded`, read back when the chunk fills.
 
-    use super::Segments;
+    use super::{Emit, Segments};
     use crate::backend::gpu::batch::{bind, FRAMES_PER_DISPATCH};
     use crate::backend::gpu::TaskSpec;
     use crate::backend::gpu::{GpuBatch, GpuContext};
@@ -160,17 +185,51 @@ mod gpu {
     pub struct GpuSegments {
         gpu: GpuBatch,
         n_slots: usize,
-        n_rows: usize,
+        /// Record every `every`-th frame.
+        every: usize,
+        /// Rows the device's history holds (one chunk).
+        chunk_rows: usize,
+        /// The recorded row (0-based, after t = 0) the history's first row is.
+        row0: usize,
         /// The start's frame counter (the device's must advance by the frames flown).
         frame0: f32,
     }
 
     impl GpuSegments {
-        pub fn new(ctx: Arc<GpuContext>, start: Batch, slots: &[Slot], n_rows: usize) -> Result<Self, Error> {
+        /// The instance `start` on the device, recording `slots` every `every`-th of `frames`
+        /// frames into a history of at most `chunk_rows` rows.
+        pub fn new(
+            ctx: Arc<GpuContext>,
+            start: Batch,
+            slots: &[Slot],
+            frames: usize,
+            every: usize,
+            chunk_rows: usize,
+        ) -> Result<Self, Error> {
+            // Frame numbers go to the device relative to the chunk's start, as u32.
+            let chunk_rows = chunk_rows.min(frames / every).min(((u32::MAX / 2) as usize / every).max(1)).max(1);
             let mut gpu = GpuBatch::new(ctx, start.model.clone(), 1, TaskSpec::none())?;
             gpu.upload(&start);
-            gpu.set_record(slots, n_rows)?;
-            Ok(GpuSegments { gpu, n_slots: slots.len(), n_rows, frame0: start.get(b::FRAME, 0) })
+            gpu.set_record(slots, chunk_rows)?;
+            Ok(GpuSegments { gpu, n_slots: slots.len(), every, chunk_rows, row0: 0, frame0: start.get(b::FRAME, 0) })
+        }
+
+        /// Reads the history's first `rows` rows back and emits them; the next chunk starts
+        /// after them.
+        fn flush(&mut self, rows: usize, emit: &mut Emit) -> Result<(), Error> {
+            if rows == 0 {
+                return Ok(());
+            }
+            self.gpu.wait()?;
+            let words = self.gpu.read_words(bind::HIST, 0, rows * self.n_slots)?;
+            let mut row = Vec::with_capacity(self.n_slots);
+            for r in 0..rows {
+                row.clear();
+                row.extend(words[r * self.n_slots..(r + 1) * self.n_slots].iter().map(|w| f32::from_bits(*w)));
+                emit(&row)?;
+            }
+            self.row0 += rows;
+            Ok(())
         }
     }
 
@@ -179,28 +238,33 @@ mod gpu {
             self.gpu.set(slot, 0, value);
         }
 
-        fn run(&mut self, done: usize, n: usize, every: usize) -> Result<(), Error> {
-            // One simulated second per dispatch at most (see FRAMES_PER_DISPATCH).
-            let mut k = 0;
-            while k < n {
-                let seg = (n - k).min(FRAMES_PER_DISPATCH);
-                self.gpu.run_recorded(seg as u32, (done + k) as u32, every as u32, 0, self.n_slots as u32)?;
+        fn run(&mut self, done: usize, n: usize, every: usize, emit: &mut Emit) -> Result<(), Error> {
+            // One simulated second per dispatch at most (see FRAMES_PER_DISPATCH), and no
+            // dispatch past the frame that fills the chunk.
+            let mut k = done;
+            while k < done + n {
+                let chunk_start = self.row0 * every;
+                let chunk_end = chunk_start + self.chunk_rows * every;
+                let seg = (done + n - k).min(FRAMES_PER_DISPATCH).min(chunk_end - k);
+                self.gpu.run_recorded(seg as u32, (k - chunk_start) as u32, every as u32, 0, self.n_slots as u32)?;
                 k += seg;
+                if k == chunk_end {
+                    self.flush(self.chunk_rows, emit)?;
+                }
             }
             Ok(())
         }
 
-        fn finish(self: Box<Self>, frames: usize) -> Result<(Vec<Vec<f32>>, bool), Error> {
+        fn finish(mut self: Box<Self>, frames: usize, emit: &mut Emit) -> Result<bool, Error> {
+            self.flush(frames / self.every - self.row0, emit)?;
             self.gpu.wait()?;
-            let words = self.gpu.read_words(bind::HIST, 0, self.n_rows * self.n_slots)?;
             let diverged = self.gpu.get(b::DIVERGED, 0)? != 0.0;
+            // The f32 frame counter counts exactly below 2^24 frames (39 simulated hours).
             let flown = self.gpu.get(b::FRAME, 0)? - self.frame0;
-            if flown.round() as usize != frames {
+            if (self.frame0 as f64 + frames as f64) < 16_777_216.0 && flown.round() as usize != frames {
                 return Err(Error::Gpu(format!("the device flew {flown} of {frames} frames (a dispatch was stopped early)")));
             }
-            let rows =
-                words.chunks(self.n_slots.max(1)).take(self.n_rows).map(|r| r.iter().map(|w| f32::from_bits(*w)).collect()).collect();
-            Ok((rows, diverged))
+            Ok(diverged)
         }
     }
 }

@@ -36,14 +36,26 @@ pub struct Flight {
     pub wall_s: f64,
 }
 
-/// Flies as `ftma fly` does on `backend` and returns the recorded rows (t = 0, then every
-/// N-th frame). The trim always runs on the CPU executor.
-pub fn simulate(args: &FlyArgs, backend: &Backend) -> Result<Flight, Error> {
+/// A flight ready to fly: the trimmed start, what to record, the schedule and its length.
+struct Prepared {
+    batch: crate::fdm::cpu::Batch,
+    names: Vec<String>,
+    slots: Vec<crate::fdm::ir::Slot>,
+    schedule: Option<Schedule>,
+    frames: usize,
+}
+
+/// The largest `--every` (frames): recorded frame numbers travel to a GPU as 32-bit counts.
+pub const MAX_EVERY: usize = 1 << 30;
+
+/// Checks the flags, trims (always on the CPU executor) and resolves the recorded properties
+/// and the controls schedule.
+fn prepare(args: &FlyArgs) -> Result<Prepared, Error> {
     if !(args.duration.is_finite() && args.duration >= 0.0) {
         return Err(Error::Usage(format!("--duration {} must be a non-negative number of seconds", args.duration)));
     }
-    if args.every == 0 {
-        return Err(Error::Usage("--every must be at least 1".into()));
+    if args.every == 0 || args.every > MAX_EVERY {
+        return Err(Error::Usage(format!("--every {} must be within 1..={MAX_EVERY} frames", args.every)));
     }
     let (batch, _) = super::aircraft_start::start(&args.ic, args.trim)?;
     let model = batch.model.clone();
@@ -58,8 +70,20 @@ pub fn simulate(args: &FlyArgs, backend: &Backend) -> Result<Flight, Error> {
         None => None,
     };
     let frames = (args.duration / DT as f64).round() as usize;
-    let r = backend::fly::fly(backend, batch, schedule.as_ref(), frames, args.every, &slots)?;
-    Ok(Flight { names, rows: r.rows, frames: r.frames, diverged: r.diverged, wall_s: r.wall_s })
+    Ok(Prepared { batch, names, slots, schedule, frames })
+}
+
+/// Flies as `ftma fly` does on `backend` and returns the recorded rows (t = 0, then every
+/// N-th frame) in memory. The trim always runs on the CPU executor.
+pub fn simulate(args: &FlyArgs, backend: &Backend) -> Result<Flight, Error> {
+    let p = prepare(args)?;
+    let mut rows = vec![];
+    let mut keep = |t: f64, v: &[f32]| -> Result<(), Error> {
+        rows.push((t, v.to_vec()));
+        Ok(())
+    };
+    let r = backend::fly::fly(backend, p.batch, p.schedule.as_ref(), p.frames, args.every, &p.slots, &mut keep)?;
+    Ok(Flight { names: p.names, rows, frames: r.frames, diverged: r.diverged, wall_s: r.wall_s })
 }
 
 /// An existing `--out` file is kept unless `--overwrite` (exit 2, naming it), as `ftma train`
@@ -74,48 +98,73 @@ fn refuse_existing_out(args: &FlyArgs) -> Result<(), Error> {
     Ok(())
 }
 
-/// Runs `ftma fly` on the backend `--backend` names (default auto): writes the CSV and
-/// returns a one-line JSON summary.
+/// Runs `ftma fly` on the backend `--backend` names (default auto): streams the CSV to
+/// `--out` as rows are recorded (a flight of any length holds one chunk of rows at most) and
+/// returns a one-line JSON summary. The file is created only once the start has trimmed.
 pub fn run(args: &FlyArgs, device: &DeviceArgs) -> Result<String, Error> {
     let backend = backend::from_flags(device.backend, BackendChoice::Auto, device.adapter.name.as_deref(), true)?;
     refuse_existing_out(args)?;
-    let flight = simulate(args, &backend)?;
+    let p = prepare(args)?;
     let file = std::fs::File::create(&args.out).map_err(|e| Error::io(&args.out, e))?;
     let mut out = std::io::BufWriter::new(file);
     let io = |e| Error::io(&args.out, e);
-    writeln!(out, "t,{}", flight.names.join(",")).map_err(io)?;
-    for (t, vals) in &flight.rows {
+    writeln!(out, "t,{}", p.names.join(",")).map_err(io)?;
+    let progress = Progress::new(p.frames);
+    let mut write_row = |t: f64, vals: &[f32]| -> Result<(), Error> {
         write!(out, "{t}").map_err(io)?;
         for v in vals {
             write!(out, ",{v}").map_err(io)?;
         }
         writeln!(out).map_err(io)?;
-    }
+        progress.tick(t);
+        Ok(())
+    };
+    let r = backend::fly::fly(&backend, p.batch, p.schedule.as_ref(), p.frames, args.every, &p.slots, &mut write_row)?;
     out.flush().map_err(io)?;
-    refuse_diverged(&flight, &args.out)?;
+    refuse_diverged(&r, &args.out)?;
     super::json_line(&serde_json::json!({
-        "frames": flight.frames,
-        "rows": flight.rows.len(),
-        "wall_s": flight.wall_s,
+        "frames": r.frames,
+        "rows": r.rows,
+        "wall_s": r.wall_s,
         "out": args.out.display().to_string(),
-        "diverged": flight.diverged,
+        "diverged": r.diverged,
         "backend": backend.name(),
         "adapter": backend.adapter(),
     }))
 }
 
+/// A progress line on stderr every 10 s of wall time for a long flight (none for a short one).
+struct Progress {
+    started: std::time::Instant,
+    last: std::cell::Cell<f64>,
+    total_s: f64,
+}
+
+impl Progress {
+    fn new(frames: usize) -> Self {
+        Progress { started: std::time::Instant::now(), last: std::cell::Cell::new(0.0), total_s: frames as f64 * DT as f64 }
+    }
+
+    fn tick(&self, t: f64) {
+        let wall = self.started.elapsed().as_secs_f64();
+        if wall - self.last.get() >= 10.0 {
+            self.last.set(wall);
+            crate::log::progress(format!("fly: t = {t:.1} of {:.1} s ({:.1}%)", self.total_s, 100.0 * t / self.total_s.max(1e-9)));
+        }
+    }
+}
+
 /// A flight whose state became non-finite is an error ([`Error::Diverged`], exit 8) once its
 /// CSV is written, so a script does not take NaN rows for a result.
-fn refuse_diverged(flight: &Flight, out: &std::path::Path) -> Result<(), Error> {
-    let first_bad = flight.rows.iter().find(|(_, v)| v.iter().any(|x| !x.is_finite())).map(|(t, _)| *t);
-    if !flight.diverged && first_bad.is_none() {
+fn refuse_diverged(r: &backend::fly::Recording, out: &std::path::Path) -> Result<(), Error> {
+    if !r.diverged && r.first_non_finite_t.is_none() {
         return Ok(());
     }
-    let at = first_bad.map_or_else(String::new, |t| format!("; the first non-finite row is at t = {t} s"));
+    let at = r.first_non_finite_t.map_or_else(String::new, |t| format!("; the first non-finite row is at t = {t} s"));
     Err(Error::Diverged(format!(
         "the state became non-finite within {} frames{at}; the {} rows recorded are in {}",
-        flight.frames,
-        flight.rows.len(),
+        r.frames,
+        r.rows,
         out.display()
     )))
 }

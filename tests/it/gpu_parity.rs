@@ -162,3 +162,36 @@ fn long_runs_fly_every_frame() {
     gpu.run(2400, Mode::RUN).unwrap();
     assert_eq!(gpu.get(b::FRAME, 7).unwrap(), 2400.0);
 }
+
+/// A GPU flight longer than one history chunk (`GPU_CHUNK_ROWS` rows) streams every row in
+/// order: as many rows as the CPU's, the same times (each row's recorded simulation time is
+/// its own), values within the fly tolerances.
+#[test]
+fn a_gpu_flight_longer_than_one_history_chunk_streams_every_row() {
+    let Some(ctx) = gpu_support::context_or_skip("a_gpu_flight_longer_than_one_history_chunk_streams_every_row") else { return };
+    let toy = common::repo().join("tests/data/toy/toy.xml");
+    let frames = ftma::backend::fly::GPU_CHUNK_ROWS * 2 + 300;
+    let args = ftma::cli::FlyArgs {
+        ic: AircraftIc { aircraft: toy.to_str().unwrap().into(), mach: Some(0.5), ..ic("toy") },
+        trim: TrimChoice::Full,
+        duration: frames as f64 * ftma::fdm::cpu::DT as f64,
+        controls: None,
+        record: vec!["position/h-sl-ft".into(), "velocities/mach".into(), "simulation/sim-time-sec".into()],
+        every: 2,
+        out: std::path::PathBuf::new(),
+        overwrite: false,
+    };
+    let cpu = ftma::commands::fly::simulate(&args, &ftma::backend::Backend::Cpu).unwrap();
+    let gpu = ftma::commands::fly::simulate(&args, &ftma::backend::Backend::Gpu(ctx)).unwrap();
+    assert_eq!(cpu.rows.len(), frames / 2 + 1);
+    assert_eq!(gpu.rows.len(), cpu.rows.len());
+    // The simulation time (f32) is each row's own time: rows in order, none repeated.
+    let tol = [5.0, 0.002, 1e-3];
+    for ((tc, c), (tg, g)) in cpu.rows.iter().zip(&gpu.rows) {
+        assert_eq!(tc, tg);
+        assert!((g[2] as f64 - tg).abs() < 1e-3 * tg.max(1.0), "GPU row at t = {tg} holds sim time {}", g[2]);
+        for k in 0..3 {
+            assert!((c[k] - g[k]).abs() as f64 <= tol[k], "t = {tc}: {} CPU {} GPU {}", args.record[k], c[k], g[k]);
+        }
+    }
+}

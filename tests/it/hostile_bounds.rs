@@ -1,7 +1,8 @@
 //! Hostile sizes and ranges are refused up front with a message naming the key or flag and
 //! the bound, before anything is written: crossed task limits, sizes beyond the machine's
 //! memory, huge thread counts, altitudes outside the standard atmosphere; a diverging `ftma
-//! fly` exits 8 with its CSV kept; empty `--params-json` and a bad `--jsbsim-root` are named.
+//! fly` exits 8 with its CSV kept; a very long flight streams its rows; empty `--params-json`
+//! and a bad `--jsbsim-root` are named.
 
 use crate::common;
 
@@ -186,4 +187,42 @@ fn an_empty_params_json_and_a_bad_jsbsim_root_are_named() {
     let (c, err) = run(&["aircraft", "list", "--jsbsim-root", empty.to_str().unwrap()]);
     assert_eq!(c, 4, "{err}");
     assert!(err.contains(empty.to_str().unwrap()) && err.contains("no aircraft"), "{err}");
+}
+
+/// `ftma fly --duration 1e9` streams its rows to the file as they are recorded (it used to
+/// hold every row in memory and write nothing until the end): the CSV grows while the flight
+/// runs, in time order, and the process holds little memory.
+#[test]
+fn a_very_long_fly_streams_rows_to_its_file() {
+    let out = tmp("long-fly").with_extension("csv");
+    let mut child = Command::new(FTMA)
+        .args(["fly", "--aircraft", &toy(), "--mach", "0.5", "--duration", "1e9", "--every", "12", "--backend", "cpu"])
+        .args(["--record", "simulation/sim-time-sec", "--out", out.to_str().unwrap()])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    while std::fs::metadata(&out).map_or(0, |m| m.len()) < 256 * 1024 {
+        assert!(started.elapsed().as_secs() < 60, "no 256 KiB of rows within 60 s");
+        assert!(child.try_wait().unwrap().is_none(), "fly ended early");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let rss_kib: u64 = std::fs::read_to_string(format!("/proc/{}/status", child.id()))
+        .unwrap()
+        .lines()
+        .find_map(|l| l.strip_prefix("VmRSS:").map(|v| v.trim().trim_end_matches("kB").trim().parse().unwrap()))
+        .unwrap();
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(rss_kib < 256 * 1024, "fly holds {rss_kib} KiB while streaming");
+    let text = std::fs::read_to_string(&out).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("t,simulation/sim-time-sec"));
+    let rows: Vec<Vec<f64>> =
+        lines.filter(|l| l.split(',').count() == 2).map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    assert!(rows.len() > 1000, "{} rows", rows.len());
+    for w in rows.windows(2) {
+        assert!(w[1][0] > w[0][0], "rows out of order: {:?}", w);
+    }
+    let _ = std::fs::remove_file(&out);
 }
