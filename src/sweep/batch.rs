@@ -121,6 +121,8 @@ pub(crate) fn run_batch(
     let t0 = std::time::Instant::now();
     let dirs: Vec<PathBuf> = members.iter().map(|m| member_dir(out, &m.id)).collect();
     let train_setup = &setups[&(group, members[0].seed)];
+    // Each member's wall time before this segment (s), so a resumed member's covers them all.
+    let prior_wall: Vec<f64> = states.iter().map(|s| s.as_ref().map_or(0.0, |s| s.wall_s)).collect();
     let mut agents = agents_for(train_setup, members, states);
     let mut rows: Vec<Vec<Vec<TrialMetrics>>> = vec![];
     let mut writers = Vec::with_capacity(members.len());
@@ -186,12 +188,12 @@ pub(crate) fn run_batch(
         // training).
         let periodic = opts.checkpoint_every > 0 && ((trial + 1).is_multiple_of(opts.checkpoint_every) || trial + 1 == trials);
         if (trial + 1 < trials && stop) || periodic {
-            for ((m, a), d) in members.iter().zip(&agents).zip(&dirs) {
-                save_state(d, m, a)?;
+            for (k, ((m, a), d)) in members.iter().zip(&agents).zip(&dirs).enumerate() {
+                save_state(d, m, a, prior_wall[k] + t0.elapsed().as_secs_f64())?;
             }
             if stop && trial + 1 < trials {
-                for d in &dirs {
-                    meta::finish(d, "interrupted", t0.elapsed().as_secs_f64())?;
+                for (k, d) in dirs.iter().enumerate() {
+                    meta::finish(d, "interrupted", prior_wall[k] + t0.elapsed().as_secs_f64())?;
                 }
                 if !opts.quiet {
                     crate::log::warn(format!(
@@ -220,12 +222,14 @@ pub(crate) fn run_batch(
         let mut out = vec![];
         for &k in ks.iter() {
             if opts.stop.load(Ordering::SeqCst) {
-                let saved = save_state(&dirs[k], members[k], &agents[k]);
-                out.push(saved.and_then(|_| meta::finish(&dirs[k], "interrupted", t0.elapsed().as_secs_f64())).map(|_| false));
+                let wall_s = prior_wall[k] + t0.elapsed().as_secs_f64();
+                let saved = save_state(&dirs[k], members[k], &agents[k], wall_s);
+                out.push(saved.and_then(|_| meta::finish(&dirs[k], "interrupted", wall_s)).map(|_| false));
                 continue;
             }
             let t1 = std::time::Instant::now();
-            out.push(finish_member(setup, members[k], &agents[k], &rows[k], &dirs[k], train_s, t1, rollout, opts).map(|_| true));
+            let trained_s = prior_wall[k] + train_s;
+            out.push(finish_member(setup, members[k], &agents[k], &rows[k], &dirs[k], trained_s, t1, rollout, opts).map(|_| true));
         }
         out
     };

@@ -23,23 +23,29 @@ pub struct Planned {
     pub overrides: serde_json::Map<String, serde_json::Value>,
 }
 
-/// Reads members.jsonl.
+/// Reads members.jsonl: every line one member with a hex `id` (at most 16 digits, so it
+/// cannot name a path outside `members/`), integer `point`, `repeat` and `seed`, and an
+/// `overrides` object; anything else is an error naming the file and the line.
 pub fn read_plan(dir: &Path) -> Result<Vec<Planned>, Error> {
     let p = dir.join("members.jsonl");
     let text = std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?;
     text.lines()
-        .filter(|l| !l.trim().is_empty())
-        .map(|l| {
-            let v: serde_json::Value = serde_json::from_str(l).map_err(|e| Error::Config(format!("{}: {e}", p.display())))?;
-            Ok(Planned {
-                id: v["id"].as_str().unwrap_or_default().to_string(),
-                point: v["point"].as_u64().unwrap_or(0),
-                repeat: v["repeat"].as_u64().unwrap_or(0),
-                seed: v["seed"].as_u64().unwrap_or(0),
-                overrides: v["overrides"].as_object().cloned().unwrap_or_default(),
-            })
-        })
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(n, l)| planned(l).map_err(|why| Error::Config(format!("{} line {}: {why}", p.display(), n + 1))))
         .collect()
+}
+
+/// One members.jsonl line.
+fn planned(line: &str) -> Result<Planned, String> {
+    let v: serde_json::Value = serde_json::from_str(line).map_err(|e| e.to_string().replace(" at line 1", " at"))?;
+    let int = |k: &str| v.get(k).and_then(|x| x.as_u64()).ok_or_else(|| format!("'{k}' must be a non-negative integer"));
+    let id = v.get("id").and_then(|x| x.as_str()).unwrap_or_default();
+    if id.is_empty() || id.len() > 16 || !id.bytes().all(|b| b.is_ascii_hexdigit()) {
+        return Err(format!("'id' must be 1 to 16 hex digits, found {}", v.get("id").map_or("nothing".into(), |x| x.to_string())));
+    }
+    let overrides = v.get("overrides").and_then(|x| x.as_object()).ok_or("'overrides' must be an object")?;
+    Ok(Planned { id: id.to_string(), point: int("point")?, repeat: int("repeat")?, seed: int("seed")?, overrides: overrides.clone() })
 }
 
 /// A JSON value as a CSV cell (null, i.e. NaN, is empty).

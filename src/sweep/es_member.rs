@@ -33,6 +33,8 @@ pub(crate) fn run_es_member(
     write_atomic(&dir.join("config.toml"), &m.cfg.to_toml()?)?;
     write_json(&dir.join("member.json"), &member_json(m))?;
     write_member_meta(&dir, m, &opts.backend, saved.as_ref().map(|s| s.trials_done).filter(|&g| g > 0))?;
+    // The wall time of earlier segments (s), so a resumed member's covers them all.
+    let prior_wall = saved.as_ref().map_or(0.0, |s| s.wall_s);
     let (resume, prior_jsonl, prior_csv) = match saved {
         Some(State { net, trials_done, learner: Learner::Es { search, start_rng }, rows, jsonl, csv, .. }) => {
             let snapshot = EsSnapshot { generations: trials_done, searches: vec![SearchSnapshot { net, state: search }], start_rng };
@@ -49,7 +51,13 @@ pub(crate) fn run_es_member(
     let (agents, rows) = crate::train::es::train(setup, &cfg, !opts.progress, rollout.as_mut(), resume, |gen, rows, snap| {
         let stop = opts.stop.load(Ordering::SeqCst);
         let periodic = opts.checkpoint_every > 0 && ((gen + 1).is_multiple_of(opts.checkpoint_every) || gen + 1 == cfg.trials);
-        let written = writer.write(rows).and_then(|_| if stop || periodic { save_es_state(&dir, m, snap) } else { Ok(()) });
+        let written = writer.write(rows).and_then(|_| {
+            if stop || periodic {
+                save_es_state(&dir, m, snap, prior_wall + t0.elapsed().as_secs_f64())
+            } else {
+                Ok(())
+            }
+        });
         if let Err(e) = written {
             write_error.get_or_insert(e);
         }
@@ -60,7 +68,7 @@ pub(crate) fn run_es_member(
     }
     drop(writer);
     if rows.len() < cfg.trials {
-        meta::finish(&dir, "interrupted", t0.elapsed().as_secs_f64())?;
+        meta::finish(&dir, "interrupted", prior_wall + t0.elapsed().as_secs_f64())?;
         if !opts.quiet {
             crate::log::warn(format!(
                 "stopped after generation {} of {}: search of member {} saved; rerun to continue",
@@ -71,7 +79,7 @@ pub(crate) fn run_es_member(
         }
         return Ok(BatchOutcome::Stopped { finished: 0, saved: 1 });
     }
-    let train_s = t0.elapsed().as_secs_f64();
+    let train_s = prior_wall + t0.elapsed().as_secs_f64();
     finish_member(setup, m, &agents[0], &rows, &dir, train_s, std::time::Instant::now(), rollout.as_mut(), opts)?;
     Ok(BatchOutcome::Done)
 }

@@ -17,6 +17,19 @@ pub fn member_dir(out: &Path, id: &str) -> PathBuf {
     out.join("members").join(id)
 }
 
+/// Renames the directory of a member planned by an earlier version (its 10-digit id, see
+/// [`crate::sweep::plan::LEGACY_ID_DIGITS`]) to today's id, so its finished or saved work is
+/// kept; returns whether it did. Nothing happens when today's directory exists.
+pub fn adopt_legacy_dir(out: &Path, id: &str) -> Result<bool, Error> {
+    let Some(legacy) = id.get(..crate::sweep::plan::LEGACY_ID_DIGITS).filter(|l| *l != id) else { return Ok(false) };
+    let (old, new) = (member_dir(out, legacy), member_dir(out, id));
+    if !old.is_dir() || new.exists() {
+        return Ok(false);
+    }
+    std::fs::rename(&old, &new).map_err(|e| Error::io(&old, e))?;
+    Ok(true)
+}
+
 /// Where a sweep's member locks are: `DIR/locks/<id>.lock` (beside the member directories,
 /// so a locked member that has not started yet has no directory).
 pub const LOCK_DIR: &str = "locks";
@@ -34,12 +47,45 @@ pub fn lock_member(out: &Path, id: &str) -> Result<Option<FileLock>, Error> {
     try_lock(&lock_path(out, id))
 }
 
+/// What a member's result.json says.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Completion {
+    /// It says complete.
+    Complete,
+    /// There is none, or it says otherwise.
+    NotYet,
+    /// It is there but cannot be read as JSON (why, in words).
+    Unreadable(String),
+}
+
+/// What a member's result.json says.
+pub fn completion(dir: &Path) -> Completion {
+    let p = dir.join("result.json");
+    let text = match std::fs::read(&p) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Completion::NotYet,
+        Err(e) => return Completion::Unreadable(e.to_string()),
+        Ok(bytes) => bytes,
+    };
+    match serde_json::from_slice::<serde_json::Value>(&text) {
+        Err(e) => Completion::Unreadable(e.to_string()),
+        Ok(v) if v["status"] == "complete" => Completion::Complete,
+        Ok(_) => Completion::NotYet,
+    }
+}
+
 /// Whether a member's result.json says it is complete.
 pub fn is_complete(dir: &Path) -> bool {
-    std::fs::read_to_string(dir.join("result.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .is_some_and(|v| v["status"] == "complete")
+    completion(dir) == Completion::Complete
+}
+
+/// Moves a member's directory aside to `<id>.corrupt-<n>` (the first n free), so a member
+/// whose result cannot be read is retrained without losing what its directory held; returns
+/// the new path.
+pub fn set_aside(dir: &Path) -> Result<PathBuf, Error> {
+    let name = dir.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+    let aside = (1..).map(|n| dir.with_file_name(format!("{name}.corrupt-{n}"))).find(|p| !p.exists()).expect("a free name");
+    std::fs::rename(dir, &aside).map_err(|e| Error::io(dir, e))?;
+    Ok(aside)
 }
 
 /// Parses a metrics.csv row (written with Rust's shortest round-trip float formatting, so

@@ -17,7 +17,8 @@ use std::path::{Path, PathBuf};
 pub struct Member {
     /// Position in the plan (shards take positions i, i+n, ...).
     pub position: usize,
-    /// Stable id: 10 hex digits of a hash of the canonical overrides and seed.
+    /// Stable id: 16 hex digits (64 bits) of a hash of the canonical overrides and seed (an
+    /// id of an earlier version, 10 digits, is its first 10: see [`LEGACY_ID_DIGITS`]).
     pub id: String,
     /// The agent index (random streams, metrics' `agent` column), from the same hash.
     pub index: usize,
@@ -101,10 +102,20 @@ pub fn canonical_overrides(seed: u64, overrides: &BTreeMap<String, toml::Value>)
     s
 }
 
-/// (id, agent index) of a member.
+/// Digits of the member ids of sweeps planned before ids were widened to 64 bits: the first
+/// 10 digits of today's id (40 bits, so collisions became likely past about 10⁶ members).
+pub const LEGACY_ID_DIGITS: usize = 10;
+
+/// (id, agent index) of a member: the id is all 64 bits of the hash in hex, so two members
+/// share one only past about 4 × 10⁹ members.
 pub fn member_id(seed: u64, overrides: &BTreeMap<String, toml::Value>) -> (String, usize) {
     let h = stable_hash(canonical_overrides(seed, overrides).as_bytes());
-    (format!("{:010x}", h >> 24), (h & 0x7fff_ffff) as usize)
+    (format!("{h:016x}"), (h & 0x7fff_ffff) as usize)
+}
+
+/// Whether `saved` names member `id`: the id itself, or its 10-digit form of earlier versions.
+pub fn same_member(saved: &str, id: &str) -> bool {
+    saved == id || (saved.len() == LEGACY_ID_DIGITS && id.starts_with(saved))
 }
 
 /// `--set` strings of a member.
@@ -273,7 +284,9 @@ impl Plan {
                 let seed = seed0 + repeat as u64;
                 let (id, index) = member_id(seed, overrides);
                 if !seen.insert(id.clone()) {
-                    return Err(Error::Config(format!("{file}: two members hash to id {id}; change the seed")));
+                    return Err(Error::Config(format!(
+                        "{file}: two members hash to the 64-bit id {id} (expected only past about 4 × 10⁹ members); change the seed"
+                    )));
                 }
                 let cfg = TrainConfig::resolve(Some((&base_name, &base_text)), &sets(seed, overrides)).map_err(|e| {
                     Error::Config(format!(

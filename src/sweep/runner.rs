@@ -21,7 +21,7 @@ use crate::error::Error;
 use crate::store::lock::FileLock;
 use crate::store::write_atomic;
 use crate::sweep::batch::{groups, make_setup, run_batch};
-use crate::sweep::member::{is_complete, lock_member, lock_path, member_dir};
+use crate::sweep::member::{adopt_legacy_dir, completion, is_complete, lock_member, lock_path, member_dir, set_aside, Completion};
 use crate::sweep::options::BatchOutcome;
 pub use crate::sweep::options::RunOptions;
 use crate::sweep::plan::{Member, Plan};
@@ -103,6 +103,18 @@ pub fn run(plan: &Plan, out: &Path, opts: &RunOptions) -> Result<RunReport, Erro
             say(format!("member {}: another runner holds {}; skipped", m.id, lock_path(out, &m.id).display()));
             continue;
         };
+        if adopt_legacy_dir(out, &m.id)? {
+            say(format!("member {}: adopted its directory of an earlier version (a 10-digit id)", m.id));
+        }
+        if let Completion::Unreadable(why) = completion(&dir) {
+            let aside = set_aside(&dir)?;
+            crate::log::warn(format!(
+                "member {}: {} cannot be read ({why}); its directory is kept as {} and the member is trained again",
+                m.id,
+                dir.join("result.json").display(),
+                aside.display()
+            ));
+        }
         // Another runner may have finished it between the check and the lock.
         if is_complete(&dir) {
             report.skipped += 1;

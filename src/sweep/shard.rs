@@ -7,6 +7,7 @@
 //! - SLURM: `SLURM_ARRAY_TASK_ID`, normalised as (id − `SLURM_ARRAY_TASK_MIN`) /
 //!   `SLURM_ARRAY_TASK_STEP` (so `--array=1-8` and `--array=0-15:2` work); the count is
 //!   `--shards`, else `SLURM_ARRAY_TASK_COUNT`, else from `SLURM_ARRAY_TASK_MAX`;
+//!   (a `--shards`/`FTMA_SHARDS` that disagrees with a count the scheduler gives is refused);
 //! - Kubernetes Indexed Jobs: `JOB_COMPLETION_INDEX` (0-based); the count is `--shards`
 //!   (or `FTMA_SHARDS`, set it to the Job's `completions`);
 //! - AWS Batch: `AWS_BATCH_JOB_ARRAY_INDEX` with `AWS_BATCH_JOB_ARRAY_SIZE`;
@@ -78,6 +79,13 @@ pub fn detect(explicit: Option<&str>, shards: Option<usize>, env: &dyn Fn(&str) 
     };
     let finish = |index: i64, count: Option<i64>, what: String| -> Result<Shard, Error> {
         let count = match (shards, count) {
+            // A stale --shards/FTMA_SHARDS must not silently override the scheduler's count
+            // (half the members would go unrun, or be run twice).
+            (Some(n), Some(c)) if n as i64 != c => {
+                return Err(usage(format!(
+                    "{what}: --shards (or FTMA_SHARDS) says {n} shards but the scheduler says {c}; unset FTMA_SHARDS or drop --shards, or make them agree"
+                )))
+            }
             (Some(n), _) => n as i64,
             (None, Some(n)) => n,
             (None, None) => return Err(usage(format!("{what}: the number of shards is unknown; pass --shards N (or set FTMA_SHARDS)"))),
@@ -143,5 +151,26 @@ mod tests {
         };
         let s = detect(None, None, &env).unwrap();
         assert_eq!((s.index, s.count), (2, 4));
+    }
+
+    #[test]
+    fn a_shard_count_that_disagrees_with_the_scheduler_is_refused() {
+        let env = |k: &str| match k {
+            "SLURM_ARRAY_TASK_ID" => Some("3".to_string()),
+            "SLURM_ARRAY_TASK_COUNT" => Some("8".to_string()),
+            _ => None,
+        };
+        let e = detect(None, Some(4), &env).unwrap_err().to_string();
+        assert!(e.contains("says 4 shards but the scheduler says 8"), "{e}");
+        assert_eq!(detect(None, Some(8), &env).unwrap().count, 8);
+        let aws = |k: &str| match k {
+            "AWS_BATCH_JOB_ARRAY_INDEX" => Some("1".to_string()),
+            "AWS_BATCH_JOB_ARRAY_SIZE" => Some("2".to_string()),
+            _ => None,
+        };
+        assert!(detect(None, Some(3), &aws).is_err());
+        // Where the scheduler gives no count (Kubernetes), --shards is the count.
+        let k8s = |k: &str| (k == "JOB_COMPLETION_INDEX").then(|| "2".to_string());
+        assert_eq!(detect(None, Some(3), &k8s).unwrap().count, 3);
     }
 }

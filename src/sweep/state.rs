@@ -34,6 +34,8 @@ pub(crate) struct State {
     /// them, verbatim (empty otherwise).
     pub(crate) batch_jsonl: Vec<String>,
     pub(crate) pbt_jsonl: Vec<String>,
+    /// Wall time (s) the member had trained for by the save, over all its earlier segments.
+    pub(crate) wall_s: f64,
 }
 
 /// The learning rule's part of a saved state.
@@ -59,8 +61,10 @@ fn json<T: serde::Serialize>(v: &T) -> Result<String, Error> {
 }
 
 /// Saves an in-progress agent (one file, written atomically).
-pub(crate) fn save_state(dir: &Path, m: &Member, a: &Agent) -> Result<(), Error> {
+/// `wall_s` is the member's wall time so far (s), all segments.
+pub(crate) fn save_state(dir: &Path, m: &Member, a: &Agent, wall_s: f64) -> Result<(), Error> {
     let mut meta = BTreeMap::from([
+        ("wall_s".to_string(), wall_s.to_string()),
         ("format".to_string(), Q_STATE_FORMAT.to_string()),
         ("member".to_string(), m.id.clone()),
         ("agent".to_string(), a.index.to_string()),
@@ -79,9 +83,11 @@ pub(crate) fn save_state(dir: &Path, m: &Member, a: &Agent) -> Result<(), Error>
 }
 
 /// Saves an evolution-strategy member's search after a generation (one file, atomically).
-pub(crate) fn save_es_state(dir: &Path, m: &Member, snap: &EsSnapshot) -> Result<(), Error> {
+/// `wall_s` is the member's wall time so far (s), all segments.
+pub(crate) fn save_es_state(dir: &Path, m: &Member, snap: &EsSnapshot, wall_s: f64) -> Result<(), Error> {
     let s = &snap.searches[0];
     let meta = BTreeMap::from([
+        ("wall_s".to_string(), wall_s.to_string()),
         ("format".to_string(), ES_STATE_FORMAT.to_string()),
         ("member".to_string(), m.id.clone()),
         ("trials_done".to_string(), snap.generations.to_string()),
@@ -149,7 +155,7 @@ pub(crate) fn load_state(dir: &Path, m: &Member, quiet: bool) -> Option<State> {
         warn("saved state belongs to another configuration");
         return None;
     };
-    if get("member") != m.id || trials_done > m.cfg.trials || net.hidden != m.cfg.network.hidden {
+    if !crate::sweep::plan::same_member(&get("member"), &m.id) || trials_done > m.cfg.trials || net.hidden != m.cfg.network.hidden {
         warn("saved state belongs to another configuration");
         return None;
     }
@@ -173,7 +179,9 @@ pub(crate) fn load_state(dir: &Path, m: &Member, quiet: bool) -> Option<State> {
     } else {
         (vec![], vec![])
     };
-    Some(State { net, trials_done, learner, rows, jsonl, csv, batch_jsonl, pbt_jsonl })
+    // States saved before the wall time was kept count from zero.
+    let wall_s = get("wall_s").parse::<f64>().ok().filter(|w| w.is_finite() && *w >= 0.0).unwrap_or(0.0);
+    Some(State { net, trials_done, learner, rows, jsonl, csv, batch_jsonl, pbt_jsonl, wall_s })
 }
 
 /// A member's first `n` training rows (of agent `agent`) from its metrics.csv (exact), with

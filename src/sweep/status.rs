@@ -15,7 +15,7 @@ use std::path::Path;
 #[derive(Debug, Clone, Serialize)]
 pub struct MemberStatus {
     pub id: String,
-    /// complete | running | interrupted | failed | pending.
+    /// complete | running | interrupted | failed | corrupt (result.json unreadable) | pending.
     pub status: String,
     /// Training trials (or generations) in its metrics.csv.
     pub trials_done: usize,
@@ -51,7 +51,8 @@ fn member_status(dir: &Path, id: &str) -> MemberStatus {
     let read_json =
         |name: &str| std::fs::read_to_string(dir.join(name)).ok().and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
     let meta = read_json("meta.json");
-    let complete = read_json("result.json").is_some_and(|r| r["status"] == "complete");
+    let result = crate::sweep::member::completion(dir);
+    let complete = result == crate::sweep::member::Completion::Complete;
     let csv = dir.join("metrics.csv");
     let trials_done =
         std::fs::read_to_string(&csv).map(|t| t.lines().skip(1).filter(|l| l.split(',').nth(2) == Some("train")).count()).unwrap_or(0);
@@ -59,6 +60,9 @@ fn member_status(dir: &Path, id: &str) -> MemberStatus {
     let state_saved = dir.join("state.safetensors").exists();
     let status = if complete {
         "complete".to_string()
+    } else if matches!(result, crate::sweep::member::Completion::Unreadable(_)) {
+        // A rerun sets its directory aside and trains it again.
+        "corrupt".to_string()
     } else if !dir.exists() {
         "pending".to_string()
     } else {

@@ -1,6 +1,7 @@
 //! Hostile conditions around sweeps and checkpoints: two runners on one sweep directory, an
 //! existing `ftma fly --out` file, tampered or NaN saved state and checkpoints, a checkpoint
-//! beside another agent's sidecar, and plans too large to expand.
+//! beside another agent's sidecar, plans too large to expand, member ids of an earlier
+//! version, bad members.jsonl lines, a corrupt result.json and a member resumed over segments.
 
 use crate::common;
 use crate::common::member_files;
@@ -309,5 +310,126 @@ fn a_plan_over_the_member_cap_is_refused_before_it_is_expanded() {
             assert!(stderr.contains("4 members") && stderr.contains("cap of 3"), "{stderr}");
         }
     }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+fn json_file(p: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))).unwrap()
+}
+
+/// The one member directory of a finished one-member sweep in `out`.
+fn only_member(out: &Path) -> PathBuf {
+    let dirs: Vec<PathBuf> = std::fs::read_dir(out.join("members")).unwrap().map(|e| e.unwrap().path()).collect();
+    assert_eq!(dirs.len(), 1, "{dirs:?}");
+    dirs[0].clone()
+}
+
+/// Member ids are 64 bits (16 hex digits; 40-bit ids collided past about 10⁶ members), and a
+/// sweep directory of an earlier version (10-digit ids) is adopted: nothing is retrained.
+#[test]
+fn member_ids_are_64_bits_and_earlier_directories_are_adopted() {
+    if common::jsbsim_root_or_skip("member_ids_are_64_bits_and_earlier_directories_are_adopted").is_none() {
+        return;
+    }
+    let d = tmp("legacy-ids");
+    let s = lambda_sweep(&d, 6, 2, "0.5, 0.9");
+    let out = d.join("out");
+    let (code, _, stderr) = text(&sweep_cmd(&s, &out, &["--quiet"]).output().unwrap());
+    assert_eq!(code, 0, "{stderr}");
+    let results = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    // Turn it into an earlier version's directory: 10-digit ids in the plan and the names.
+    let plan = std::fs::read_to_string(out.join("members.jsonl")).unwrap();
+    let mut legacy_plan = plan.clone();
+    for line in plan.lines() {
+        let id = serde_json::from_str::<serde_json::Value>(line).unwrap()["id"].as_str().unwrap().to_string();
+        assert_eq!(id.len(), 16, "{id}");
+        std::fs::rename(out.join("members").join(&id), out.join("members").join(&id[..10])).unwrap();
+        legacy_plan = legacy_plan.replace(&id, &id[..10]);
+    }
+    std::fs::write(out.join("members.jsonl"), legacy_plan).unwrap();
+    let (code, stdout, stderr) = text(&sweep_cmd(&s, &out, &["--json"]).output().unwrap());
+    assert_eq!(code, 0, "{stderr}");
+    let report: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!((report["skipped"].as_u64(), report["completed"].as_u64()), (Some(4), Some(0)), "{report}");
+    assert!(stderr.contains("adopted its directory of an earlier version"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(out.join("members.jsonl")).unwrap(), plan);
+    assert_eq!(std::fs::read_to_string(out.join("results.csv")).unwrap(), results);
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// A members.jsonl line that is not a member is named with its own line number (every line
+/// used to be "line 1"), and an id that could name a path is refused.
+#[test]
+fn a_bad_members_jsonl_line_is_named_by_its_number() {
+    let d = tmp("plan-lines");
+    let good = r#"{"position":0,"id":"00ff00ff00ff00ff","agent":1,"point":0,"repeat":0,"seed":1,"overrides":{}}"#;
+    for (bad, expect) in [
+        ("{\"id\": ", "line 3: EOF while parsing"),
+        (
+            r#"{"position":1,"id":"../../etc","agent":1,"point":0,"repeat":0,"seed":1,"overrides":{}}"#,
+            "line 3: 'id' must be 1 to 16 hex digits",
+        ),
+        (r#"{"position":1,"id":"0a","agent":1,"repeat":0,"seed":1,"overrides":{}}"#, "line 3: 'point' must be a non-negative integer"),
+    ] {
+        std::fs::write(d.join("members.jsonl"), format!("{good}\n\n{bad}\n{good}\n")).unwrap();
+        for cmd in ["status", "collect"] {
+            let (code, _, stderr) = run(&["sweep", cmd, d.to_str().unwrap()]);
+            assert_eq!(code, 3, "sweep {cmd}: {stderr}");
+            assert!(stderr.contains("members.jsonl") && stderr.contains(expect), "sweep {cmd}: {stderr}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// A complete member whose result.json is corrupt is named, its directory kept aside, and
+/// trained again (it used to be retrained without a word); `sweep status` says "corrupt".
+#[test]
+fn a_corrupt_result_json_is_named_and_its_directory_kept() {
+    if common::jsbsim_root_or_skip("a_corrupt_result_json_is_named_and_its_directory_kept").is_none() {
+        return;
+    }
+    let d = tmp("corrupt-result");
+    let s = lambda_sweep(&d, 6, 1, "0.5");
+    let out = d.join("out");
+    let (code, _, stderr) = text(&sweep_cmd(&s, &out, &["--quiet"]).output().unwrap());
+    assert_eq!(code, 0, "{stderr}");
+    let member = only_member(&out);
+    let result = std::fs::read_to_string(member.join("result.json")).unwrap();
+    std::fs::write(member.join("result.json"), &result[..result.len() / 2]).unwrap();
+    let (code, stdout, _) = run(&["sweep", "status", out.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0);
+    assert!(stdout.contains("\"corrupt\""), "{stdout}");
+    let (code, stdout, stderr) = text(&sweep_cmd(&s, &out, &["--json"]).output().unwrap());
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stderr.contains("result.json cannot be read") && stderr.contains(".corrupt-1"), "{stderr}");
+    let report: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(report["completed"], 1, "{report}");
+    let aside = member.with_file_name(format!("{}.corrupt-1", member.file_name().unwrap().to_str().unwrap()));
+    assert!(aside.join("metrics.csv").exists(), "the corrupt member's files are kept");
+    assert_eq!(json_file(&member.join("result.json"))["status"], "complete");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// A member trained over two segments (stopped by its time budget, then rerun) reports the
+/// wall time of both, not only the last.
+#[test]
+fn a_resumed_member_reports_the_wall_time_of_every_segment() {
+    if common::jsbsim_root_or_skip("a_resumed_member_reports_the_wall_time_of_every_segment").is_none() {
+        return;
+    }
+    let d = tmp("resumed-wall");
+    let s = lambda_sweep(&d, 2500, 1, "0.5");
+    let out = d.join("out");
+    let (code, _, stderr) = text(&sweep_cmd(&s, &out, &["--quiet", "--time-budget", "1s"]).output().unwrap());
+    assert_eq!(code, 75, "{stderr}");
+    let member = only_member(&out);
+    let first = json_file(&member.join("meta.json"))["wall_s"].as_f64().unwrap();
+    assert!(first >= 0.5, "first segment {first} s");
+    let (code, stdout, stderr) = text(&sweep_cmd(&s, &out, &["--json"]).output().unwrap());
+    assert_eq!(code, 0, "{stderr}");
+    let second = serde_json::from_str::<serde_json::Value>(&stdout).unwrap()["wall_s"].as_f64().unwrap();
+    let total = json_file(&member.join("summary.json"))["wall_s"].as_f64().unwrap();
+    assert!(total >= first + 0.5 * second && total <= first + second + 0.5, "total {total} s, segments {first} s and {second} s");
+    assert_eq!(json_file(&member.join("meta.json"))["wall_s"].as_f64().unwrap(), total);
     let _ = std::fs::remove_dir_all(&d);
 }
