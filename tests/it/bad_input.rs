@@ -37,7 +37,17 @@ fn the_toy_aircraft_loads() {
 #[test]
 fn malformed_xml_names_file_and_line() {
     let file = toy_copy("malformed", |t| t.replace("<chord unit=\"FT\"> 7 </chord>", "<chord unit=\"FT\"> 7 </chrd>"));
-    check_fails(&file, &["toy.xml:8: malformed XML", "chrd"]);
+    check_fails(&file, &["toy.xml:8: <chord>: malformed XML: <chord> opened here is never closed", "chrd"]);
+}
+
+/// A missing close tag is reported at the element left open, not where the parser noticed
+/// (the end of the file), and a truncated file names its innermost open element.
+#[test]
+fn malformed_xml_points_at_the_element_left_open() {
+    let file = toy_copy("unclosed", |t| t.replacen("</metrics>", "", 1));
+    check_fails(&file, &["toy.xml:5: <metrics>: malformed XML: <metrics> opened here is never closed", "105:1"]);
+    let file = toy_copy("truncated", |t| t[..1500].to_string());
+    check_fails(&file, &["toy.xml:23: <propulsion>", "never closed (noticed at the end of the file"]);
 }
 
 #[test]

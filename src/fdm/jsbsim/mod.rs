@@ -15,6 +15,7 @@ pub(crate) mod fcs;
 pub(crate) mod function;
 pub(crate) mod lower;
 pub mod root;
+pub(crate) mod unclosed;
 pub(crate) mod xml;
 
 use crate::error::{Error, LoadIssue};

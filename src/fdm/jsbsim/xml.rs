@@ -52,15 +52,38 @@ impl XmlFile {
             }
             other => other,
         };
-        let doc = doc.map_err(|e| {
-            let pos = e.pos();
-            vec![LoadIssue { file: self.path.clone(), line: pos.row, element: String::new(), message: format!("malformed XML: {e}") }]
-        })?;
+        let doc = doc.map_err(|e| vec![self.malformed(&e)])?;
         let issues = self.check_tree(&doc);
         if issues.is_empty() {
             Ok(doc)
         } else {
             Err(issues)
+        }
+    }
+
+    /// The issue of a file roxmltree cannot parse: a missing close tag is reported at the
+    /// element left open (roxmltree notices it later, often at the end of the file).
+    fn malformed(&self, e: &roxmltree::Error) -> LoadIssue {
+        let pos = e.pos();
+        let at_error = self.line_starts.get(pos.row as usize - 1).map_or(self.text.len(), |s| s + pos.col as usize - 1);
+        let open = |upto: usize, name: Option<&str>| {
+            super::unclosed::open_elements(&self.text, upto).into_iter().rev().find(|(n, _)| name.is_none_or(|x| x == n))
+        };
+        let (unclosed, noticed) = match e {
+            roxmltree::Error::UnexpectedCloseTag(expected, _, _) => {
+                (open(at_error, Some(expected)), format!("{}:{}: {e}", pos.row, pos.col))
+            }
+            // Reported at 1:1: the file ended with elements open (a truncated file).
+            roxmltree::Error::UnexpectedEndOfStream | roxmltree::Error::UnclosedRootNode => {
+                (open(self.text.len(), None), format!("at the end of the file: {e}"))
+            }
+            _ => (None, String::new()),
+        };
+        match unclosed {
+            Some((name, at)) => {
+                self.issue_at(at, &name, format!("malformed XML: <{name}> opened here is never closed (noticed {noticed})"))
+            }
+            None => LoadIssue { file: self.path.clone(), line: pos.row, element: String::new(), message: format!("malformed XML: {e}") },
         }
     }
 
