@@ -1,5 +1,6 @@
 //! The integration tests, one crate so the suite links once: the CLI end to end, the JSBSim
-//! oracle comparisons, CPU/GPU parity on lavapipe, sweeps, plots and the task's rules.
+//! oracle comparisons, CPU/GPU parity on lavapipe, sweeps, plots, the task's rules and
+//! property tests of the parsers on hostile input.
 
 mod common;
 mod gpu_support;
@@ -19,6 +20,7 @@ mod jsbsim_match;
 mod layers;
 mod plot;
 mod pqn;
+mod proptest_parsers;
 mod sweep;
 mod task_rules;
 mod train_cli;
