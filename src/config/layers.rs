@@ -136,16 +136,25 @@ fn describe_toml_error(e: &toml::de::Error, text: &str) -> Error {
     let message = e.message().replace("unknown field", "unknown key");
     match e.span().and_then(|s| key_at(text, s.start)) {
         Some(key) if !message.starts_with("unknown key") => Error::invalid(&key, message),
-        _ => Error::Config(message),
+        // "unknown key `a`" under [cost] reads "unknown key `cost.a`".
+        Some(key) => {
+            let last = key.rsplit('.').next().unwrap_or(&key).to_string();
+            Error::Config(message.replacen(&format!("`{last}`"), &format!("`{key}`"), 1))
+        }
+        None => Error::Config(message),
     }
 }
 
 /// The dotted key of the `key = value` line holding byte `offset` of a TOML text as
-/// `toml::to_string` writes it (a `[table]` header, then bare `key = value` lines).
+/// `toml::to_string` writes it (a `[table]` header, then bare `key = value` lines); on a
+/// header line (a table given where a value belongs), the header's key.
 fn key_at(text: &str, offset: usize) -> Option<String> {
     let before = text.get(..offset)?;
     let line_start = before.rfind('\n').map_or(0, |i| i + 1);
     let line = text[line_start..].lines().next()?;
+    if let Some(header) = line.trim().strip_prefix('[').and_then(|l| l.strip_suffix(']')) {
+        return Some(header.trim_matches(['[', ']']).trim().to_string());
+    }
     let (key, _) = line.split_once('=')?;
     let key = key.trim().trim_matches('"');
     let table = before[..line_start]

@@ -70,30 +70,34 @@ pub fn detect(explicit: Option<&str>, shards: Option<usize>, env: &dyn Fn(&str) 
     if shards == Some(0) {
         return Err(usage("--shards must be at least 1".into()));
     }
-    let int = |k: &str| -> Result<Option<i64>, Error> {
+    // Read as i64, computed in i128: no arithmetic on the variables can overflow.
+    let int = |k: &str| -> Result<Option<i128>, Error> {
         match env(k) {
             None => Ok(None),
             Some(v) if v.trim().is_empty() || v.trim() == "undefined" => Ok(None),
-            Some(v) => v.trim().parse::<i64>().map(Some).map_err(|_| usage(format!("{k}='{v}' is not an integer"))),
+            Some(v) => v.trim().parse::<i64>().map(|x| Some(x as i128)).map_err(|_| usage(format!("{k}='{v}' is not an integer"))),
         }
     };
-    let finish = |index: i64, count: Option<i64>, what: String| -> Result<Shard, Error> {
+    let finish = |index: i128, count: Option<i128>, what: String| -> Result<Shard, Error> {
         let count = match (shards, count) {
             // A stale --shards/FTMA_SHARDS must not silently override the scheduler's count
             // (half the members would go unrun, or be run twice).
-            (Some(n), Some(c)) if n as i64 != c => {
+            (Some(n), Some(c)) if n as i128 != c => {
                 return Err(usage(format!(
                     "{what}: --shards (or FTMA_SHARDS) says {n} shards but the scheduler says {c}; unset FTMA_SHARDS or drop --shards, or make them agree"
                 )))
             }
-            (Some(n), _) => n as i64,
+            (Some(n), _) => n as i128,
             (None, Some(n)) => n,
             (None, None) => return Err(usage(format!("{what}: the number of shards is unknown; pass --shards N (or set FTMA_SHARDS)"))),
         };
         if count < 1 || index < 0 || index >= count {
             return Err(usage(format!("{what}: shard index {index} is outside 0..{count}")));
         }
-        Ok(Shard { index: index as usize, count: count as usize, source: what })
+        let (Ok(index), Ok(count)) = (usize::try_from(index), usize::try_from(count)) else {
+            return Err(usage(format!("{what}: {count} shards are more than this machine can count")));
+        };
+        Ok(Shard { index, count, source: what })
     };
     if let Some(id) = int("SLURM_ARRAY_TASK_ID")? {
         let min = int("SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);

@@ -27,7 +27,7 @@ pub fn parse(text: &str) -> Result<Duration, Error> {
     if !(secs > 0.0 && secs.is_finite()) {
         return Err(bad("must be more than zero"));
     }
-    Ok(Duration::from_secs_f64(secs))
+    Duration::try_from_secs_f64(secs).map_err(|_| bad("longer than a duration can hold"))
 }
 
 /// `1h30m`-style: numbers each followed by one of s, m, h, d.

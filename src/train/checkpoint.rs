@@ -95,10 +95,13 @@ pub fn read_safetensors(path: &Path) -> Result<(Tensors, BTreeMap<String, String
     if bytes.len() < 8 {
         return Err(bad("too short"));
     }
-    let n = u64::from_le_bytes(bytes[..8].try_into().unwrap_or([0; 8])) as usize;
-    let body = bytes.get(8..8 + n).ok_or_else(|| bad("header length"))?;
-    let header: serde_json::Map<String, serde_json::Value> = serde_json::from_slice(body).map_err(|e| bad(&e.to_string()))?;
-    let data = &bytes[8 + n..];
+    let n = u64::from_le_bytes(bytes[..8].try_into().unwrap_or([0; 8]));
+    let end = usize::try_from(n).ok().and_then(|n| n.checked_add(8)).filter(|&e| e <= bytes.len());
+    let Some(end) = end else {
+        return Err(bad(&format!("a header of {n} bytes in a file of {}", bytes.len())));
+    };
+    let header: serde_json::Map<String, serde_json::Value> = serde_json::from_slice(&bytes[8..end]).map_err(|e| bad(&e.to_string()))?;
+    let data = &bytes[end..];
     let mut tensors = BTreeMap::new();
     let mut meta = BTreeMap::new();
     for (k, v) in header {
@@ -113,11 +116,23 @@ pub fn read_safetensors(path: &Path) -> Result<(Tensors, BTreeMap<String, String
         if v["dtype"] != "F32" {
             return Err(bad(&format!("tensor {k} is not F32")));
         }
-        let shape: Vec<usize> =
-            v["shape"].as_array().ok_or_else(|| bad("shape"))?.iter().map(|x| x.as_u64().unwrap_or(0) as usize).collect();
-        let off: Vec<usize> =
-            v["data_offsets"].as_array().ok_or_else(|| bad("offsets"))?.iter().map(|x| x.as_u64().unwrap_or(0) as usize).collect();
-        let raw = data.get(off[0]..off[1]).ok_or_else(|| bad("offsets out of range"))?;
+        let ints = |key: &str| -> Result<Vec<usize>, Error> {
+            let list = v[key].as_array().ok_or_else(|| bad(&format!("tensor {k}: no {key} list")))?;
+            list.iter()
+                .map(|x| x.as_u64().and_then(|u| usize::try_from(u).ok()))
+                .collect::<Option<Vec<usize>>>()
+                .ok_or_else(|| bad(&format!("tensor {k}: {key} must hold non-negative integers")))
+        };
+        let shape = ints("shape")?;
+        let &[start, stop] = &ints("data_offsets")?[..] else {
+            return Err(bad(&format!("tensor {k}: data_offsets must be [start, end]")));
+        };
+        let raw = data.get(start..stop).ok_or_else(|| bad(&format!("tensor {k}: offsets {start}..{stop} outside the data")))?;
+        // The byte count must be the shape's (so no shape can claim more values than the file holds).
+        let bytes_of_shape = shape.iter().try_fold(4usize, |acc, &d| acc.checked_mul(d));
+        if bytes_of_shape != Some(raw.len()) {
+            return Err(bad(&format!("tensor {k}: shape {shape:?} does not fit its {} bytes", raw.len())));
+        }
         let vals: Vec<f32> = raw.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
         tensors.insert(k, (shape, vals));
     }
@@ -172,7 +187,7 @@ pub fn load_agent(path: &Path) -> Result<(QNet, Vec<u32>, Meta), Error> {
     let (&[hidden, n1], &[outputs, nh]) = (&s1[..], &s2[..]) else {
         return Err(bad(format!("tensor shapes w1 {s1:?}, w2 {s2:?} are not matrices")));
     };
-    if n1 == 0 || nh != hidden + 1 {
+    if n1 == 0 || hidden.checked_add(1) != Some(nh) {
         return Err(bad(format!("tensor shapes w1 {s1:?} and w2 {s2:?} do not fit one network")));
     }
     let sized = |k: &str, n: usize| -> Result<&Vec<f32>, Error> {

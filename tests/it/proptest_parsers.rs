@@ -8,10 +8,6 @@
 //! Every test runs a bounded number of cases from a fixed seed (`PROPTEST_RNG_SEED` picks
 //! another, `PROPTEST_CASES` does not apply) and writes no regression files; the files a case
 //! needs live in a fresh directory under the system's temporary directory, removed after it.
-//! Tests marked `#[ignore = "panics: ..."]` record a panic the property found in the library,
-//! and `#[ignore = "defect: ..."]` an error that does not name what is wrong; each keeps the
-//! property as it should hold (`cargo test --test it proptest -- --ignored` shows the minimal
-//! input). Their passing siblings cover the rest of the input space.
 
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
@@ -678,7 +674,6 @@ proptest! {
 
     /// As above with a table (an inline table, or one in an array) as the value.
     #[test]
-    #[ignore = "defect: a table where a number belongs names no key, e.g. --set agents={} gives `config: invalid type: map, expected usize`"]
     fn proptest_config_one_set_table(key in config_key(), value in toml_value().prop_filter("a table", |v| v.contains('{'))) {
         check_one_set(&key, &value)?;
     }
@@ -961,7 +956,6 @@ proptest! {
 
     /// As above, with any i64 (i64::MAX and i64::MIN included).
     #[test]
-    #[ignore = "panics: shard::detect subtracts unchecked (overflow), e.g. SLURM_ARRAY_TASK_ID=0 SLURM_ARRAY_TASK_MIN=-9223372036854775808"]
     fn proptest_shard_detect_wide(explicit in prop::option::weighted(0.2, shard_flag(true)), shards in shards_flag(), env in shard_env(true)) {
         check_detect(explicit, shards, env)?;
     }
@@ -974,7 +968,6 @@ proptest! {
 
     /// As above, with numbers beyond what a `Duration` holds.
     #[test]
-    #[ignore = "panics: time_budget::parse(\"0-5124095576030431\") (beyond u64::MAX seconds) in Duration::from_secs_f64"]
     fn proptest_time_budget_wide(text in budget_text(true)) {
         check_budget(&text)?;
     }
@@ -1218,7 +1211,6 @@ proptest! {
 
     /// As above with fewer than two data offsets.
     #[test]
-    #[ignore = "panics: read_safetensors indexes data_offsets unchecked, e.g. {\"w1\": {\"dtype\": \"F32\", \"shape\": [], \"data_offsets\": []}}"]
     fn proptest_checkpoint_short_offsets(header in crafted_header(true), data in prop::collection::vec(any::<u8>(), 0..96)) {
         let dir = TempDir::new("ckpt-offsets");
         let p = write_ckpt(&dir, &crafted_file(&header, &HeaderLen::Exact, &data));
@@ -1227,7 +1219,6 @@ proptest! {
 
     /// An empty header whose length field is written as anything up to u64::MAX.
     #[test]
-    #[ignore = "panics: read_safetensors computes 8 + header length unchecked: a length field of u64::MAX overflows"]
     fn proptest_checkpoint_huge_header_length(len in header_len(true)) {
         let dir = TempDir::new("ckpt-len");
         let p = write_ckpt(&dir, &crafted_file(&serde_json::json!({}), &len, &[]));
@@ -1259,7 +1250,6 @@ proptest! {
     /// A right checksum is no proof of sane shapes: dimensions up to usize::MAX, also in
     /// shapes that fit one network (`w2`'s columns one more than `w1`'s rows).
     #[test]
-    #[ignore = "panics: load_agent computes hidden + 1 and hidden × (inputs + 1) unchecked, e.g. w1 shape [2^32, 2^32], w2 [1, 2^32 + 1]"]
     fn proptest_checkpoint_checksummed_huge_shapes(tensors in prop_oneof![checksummed_tensors(true), fitting_huge_shapes()], meta in meta()) {
         let dir = TempDir::new("ckpt-huge");
         let p = dir.0.join("ckpt.safetensors");
