@@ -49,6 +49,9 @@ pub fn trimmed_state(model: &Arc<Model>, cfg: &TrainConfig, alt: f64, mach: f64,
         .iter()
         .map(|(name, v)| {
             let slots = writable_slots(model, name).map_err(|e| Error::Config(format!("aircraft.init_props.{name}: {e}")))?;
+            if !(*v as f32).is_finite() {
+                return Err(Error::invalid(&format!("aircraft.init_props.{name}"), format!("{v} is beyond f32's range")));
+            }
             Ok((slots, *v as f32))
         })
         .collect::<Result<Vec<_>, Error>>()?;

@@ -226,3 +226,38 @@ fn a_very_long_fly_streams_rows_to_its_file() {
     }
     let _ = std::fs::remove_file(&out);
 }
+
+/// Initial tank contents beyond the capacity are the capacity (JSBSim's `FGTank::SetContents`
+/// clamps them; the trim used to fail with a singular Jacobian), negative contents are refused
+/// naming the tank, and a trim that fails says the start it failed at.
+#[test]
+fn initial_tank_contents_are_clamped_or_refused_and_a_failed_trim_names_its_start() {
+    let out = tmp("tank-clamp").with_extension("csv");
+    let (c, err) = run(&[
+        "fly",
+        "--aircraft",
+        &toy(),
+        "--mach",
+        "0.5",
+        "--init-prop",
+        "propulsion/tank/contents-lbs=1e30",
+        "--duration",
+        "0",
+        "--record",
+        "propulsion/tank/contents-lbs",
+        "--backend",
+        "cpu",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(c, 0, "{err}");
+    let csv = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(csv.lines().nth(1), Some("0,2000"), "the toy's tank holds 2,000 lbs at most: {csv}");
+    let _ = std::fs::remove_file(&out);
+    let (c, err) = run(&["trim", "--aircraft", &toy(), "--mach", "0.5", "--init-prop", "propulsion/tank/contents-lbs=-5"]);
+    assert_eq!(c, 3, "{err}");
+    assert!(err.contains("propulsion/tank[0]/contents-lbs") && err.contains("-5 lbs"), "{err}");
+    let (c, err) = run(&["trim", "--aircraft", &toy(), "--mach", "0.05"]);
+    assert_eq!(c, 5, "{err}");
+    assert!(err.contains("the start: 8000 ft, Mach 0.05, weight"), "{err}");
+}
