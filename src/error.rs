@@ -91,6 +91,10 @@ pub enum Error {
     /// recorded up to then is kept (e.g. `ftma fly`'s CSV).
     #[error("the simulation diverged: {0}")]
     Diverged(String),
+    /// A long command stopped in order on a signal, its work so far saved (exit 75, as an
+    /// interrupted sweep): what was saved and how to go on, in words.
+    #[error("{0}")]
+    Interrupted(String),
     /// A value could not be serialised (to JSON or TOML) for `what`.
     #[error("cannot serialise {what}: {message}")]
     Serialize {
@@ -117,6 +121,7 @@ impl Error {
             Error::Io { .. } | Error::Serialize { .. } => 1,
             Error::Gpu(_) | Error::NoAdapter(_) => 7,
             Error::Diverged(_) => 8,
+            Error::Interrupted(_) => 75,
         }
     }
 

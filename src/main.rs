@@ -46,6 +46,11 @@ fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
+        // An orderly stop is not a failure: its message says what was saved.
+        Err(e @ ftma::Error::Interrupted(_)) => {
+            ftma::log::warn(e.to_string());
+            ExitCode::from(e.exit_code())
+        }
         Err(e) => {
             ftma::log::error(e.to_string());
             ExitCode::from(e.exit_code())

@@ -10,6 +10,7 @@ pub mod config;
 pub mod devices;
 pub mod fly;
 pub mod plot;
+pub mod signals;
 pub mod sweep;
 pub mod train;
 pub mod trim;

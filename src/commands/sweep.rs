@@ -40,13 +40,7 @@ pub fn run(what: &SweepCommand) -> Result<(String, Status), Error> {
             // Set by a signal only: the time budget stops the run too, but a scheduler's
             // signal after it still gets the orderly stop, not the second signal's exit.
             let signalled = Arc::new(AtomicBool::new(false));
-            for sig in [signal_hook::consts::SIGTERM, signal_hook::consts::SIGINT, signal_hook::consts::SIGUSR1] {
-                // A second signal ends the process at once (exit 1); the first asks for a stop.
-                let fail = |e| Error::io("signal handler", e);
-                signal_hook::flag::register_conditional_shutdown(sig, 1, signalled.clone()).map_err(fail)?;
-                signal_hook::flag::register(sig, signalled.clone()).map_err(fail)?;
-                signal_hook::flag::register(sig, stop.clone()).map_err(fail)?;
-            }
+            super::signals::register(&stop, &signalled)?;
             if !a.quiet {
                 crate::log::info(format!("shard {}/{} from {}", sh.index, sh.count, sh.source));
             }

@@ -7,5 +7,5 @@ pub mod jsonl;
 pub mod lock;
 pub mod tensorboard;
 
-pub use atomic::{write_atomic, write_json};
+pub use atomic::{write_atomic, write_bytes_atomic, write_json};
 pub use jsonl::{append_jsonl, write_jsonl};

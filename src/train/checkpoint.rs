@@ -83,9 +83,7 @@ pub fn write_safetensors(
         }
     }
     // Write atomically: a reader never sees half a checkpoint.
-    let tmp = path.with_extension("safetensors.tmp");
-    std::fs::write(&tmp, out).map_err(|e| Error::io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
+    crate::store::atomic::write_bytes_atomic(path, &out)
 }
 
 /// Reads a safetensors file of f32 tensors.

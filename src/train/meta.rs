@@ -127,6 +127,8 @@ impl RunMeta {
 
 /// Marks `dir`'s meta.json as ended with `status` after `wall_s` seconds (a missing or
 /// unreadable file is left alone: the metadata never fails a run that computed its results).
+/// When the atomic write fails (a full disk has no room for a second copy), the file is
+/// rewritten in place, into the room its old content frees, so it does not stay "running".
 pub fn finish(dir: &Path, status: &str, wall_s: f64) -> Result<(), Error> {
     let path = dir.join(META_FILE);
     let Some(mut v) = std::fs::read_to_string(&path).ok().and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok()) else {
@@ -137,7 +139,10 @@ pub fn finish(dir: &Path, status: &str, wall_s: f64) -> Result<(), Error> {
         o.insert("finished_utc".into(), utc_now().into());
         o.insert("wall_s".into(), serde_json::json!(wall_s));
     }
-    write_json(&path, &v)
+    write_json(&path, &v).or_else(|e| {
+        let text = serde_json::to_string_pretty(&v).unwrap_or_default();
+        std::fs::write(&path, text).map_err(|_| e)
+    })
 }
 
 fn host() -> Host {

@@ -152,12 +152,15 @@ pub struct Reporting {
     pub progress: ProgressMode,
     /// Also write TensorBoard scalars (events.out.tfevents.*) into the run directory.
     pub tensorboard: bool,
+    /// A stop request (`ftma train` sets it on SIGTERM, SIGINT or SIGUSR1; default none): the
+    /// run stops after the trial in flight, saving the agents as trained so far.
+    pub stop: Option<&'static std::sync::atomic::AtomicBool>,
 }
 
 impl Reporting {
     /// Messages and automatic progress, no TensorBoard file (or nothing at all when `quiet`).
     pub fn new(quiet: bool) -> Self {
-        Reporting { quiet, progress: ProgressMode::Auto, tensorboard: false }
+        Reporting { quiet, progress: ProgressMode::Auto, tensorboard: false, stop: None }
     }
 }
 
@@ -174,15 +177,35 @@ pub fn train(cfg: TrainConfig, out: Option<&Path>, report: &Reporting, backend: 
     }
     let progress = if report.quiet { ProgressMode::Never } else { report.progress };
     let report = Reporting { progress, ..*report };
+    // A panic inside the run still marks meta.json "failed" as it unwinds.
+    let guard = out.map(|o| FailedOnUnwind { dir: o, started });
     let result = train_into(cfg, out, &report, backend, started);
+    std::mem::forget(guard);
     if let Some(o) = out {
-        let status = if result.is_ok() { "complete" } else { "failed" };
+        let status = match &result {
+            Ok(_) => "complete",
+            Err(Error::Interrupted(_)) => "interrupted",
+            Err(_) => "failed",
+        };
         let ended = crate::train::meta::finish(o, status, started.elapsed().as_secs_f64());
         if result.is_ok() {
             ended?;
         }
     }
     result
+}
+
+/// Marks a run's meta.json "failed" when dropped, i.e. while a panic unwinds through
+/// [`train`] (an orderly end forgets it and writes its own status).
+struct FailedOnUnwind<'a> {
+    dir: &'a Path,
+    started: std::time::Instant,
+}
+
+impl Drop for FailedOnUnwind<'_> {
+    fn drop(&mut self) {
+        let _ = crate::train::meta::finish(self.dir, "failed", self.started.elapsed().as_secs_f64());
+    }
 }
 
 /// The body of [`train`]: trains, evaluates and writes the run's files into `out`.
@@ -224,12 +247,15 @@ fn train_into(
                     write_error.get_or_insert(Error::io(o.join("metrics.jsonl"), e));
                 }
             }
-            write_error.is_none()
+            write_error.is_none() && !report.stop.is_some_and(|s| s.load(std::sync::atomic::Ordering::SeqCst))
         })?;
         if let Some(e) = write_error {
             return Err(e);
         }
         agents = trained;
+        if all_rows.len() < cfg.trials {
+            return Err(interrupted(&setup, &agents, out, all_rows.len()));
+        }
         return finish(&setup, &agents, out, &all_rows, started.elapsed().as_secs_f64(), writer.as_mut(), rollout.as_mut(), backend);
     }
     let progress = Progress::new(cfg.trials, progress);
@@ -275,8 +301,26 @@ fn train_into(
         }
         progress.tick(trial, &rows);
         all_rows.push(rows);
+        if report.stop.is_some_and(|s| s.load(std::sync::atomic::Ordering::SeqCst)) && trial + 1 < cfg.trials {
+            return Err(interrupted(&setup, &agents, out, trial + 1));
+        }
     }
     finish(&setup, &agents, out, &all_rows, started.elapsed().as_secs_f64(), writer.as_mut(), rollout.as_mut(), backend)
+}
+
+/// A stop after `done` trials: the agents' checkpoints as trained so far (sidecars saying
+/// `done` trials) and the error that says so (exit 75). `ftma train` does not resume; a sweep
+/// of one member does.
+fn interrupted(setup: &Setup, agents: &[Agent], out: Option<&Path>, done: usize) -> Error {
+    let trials = setup.cfg.trials;
+    let Some(o) = out else { return Error::Interrupted(format!("stopped after trial {done} of {trials} (no --out: nothing saved)")) };
+    match save_checkpoints(&o.join("checkpoints"), setup, agents) {
+        Ok(()) => Error::Interrupted(format!(
+            "stopped after trial {done} of {trials}: the agents as trained so far are in {} (ftma eval reads them; ftma train does not resume, a one-member ftma sweep run does)",
+            o.join("checkpoints").display()
+        )),
+        Err(e) => e,
+    }
 }
 
 /// Evaluates the trained agents and writes the evaluation rows, checkpoints and summary.json.

@@ -9,8 +9,10 @@ use std::path::Path;
 
 /// Writes one flight as CSV: a row per decision (the state the decision was taken in).
 pub fn write_trajectory(path: &Path, ep: &Episode, dt: f64, n_actions: usize) -> Result<(), Error> {
+    // Built in memory and written atomically: a failed write (a full disk) leaves no partial
+    // CSV behind.
     let io = |e| Error::io(path, e);
-    let mut f = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
+    let mut f: Vec<u8> = Vec::new();
     let names: Vec<&str> = VARIABLES.iter().map(|v| v.name).collect();
     let qs: Vec<String> = (0..n_actions).map(|k| format!("q{k}")).collect();
     writeln!(f, "t,{},action,explored,{},cost,h_after_ft,mach_after", names.join(","), qs.join(",")).map_err(io)?;
@@ -28,5 +30,5 @@ pub fn write_trajectory(path: &Path, ep: &Episode, dt: f64, n_actions: usize) ->
         }
         writeln!(f, ",{},{},{}", s.cost, s.h_ft, s.mach).map_err(io)?;
     }
-    f.flush().map_err(io)
+    crate::store::write_bytes_atomic(path, &f)
 }

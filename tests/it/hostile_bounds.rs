@@ -1,8 +1,9 @@
-//! Hostile sizes and ranges are refused up front with a message naming the key or flag and
-//! the bound, before anything is written: crossed task limits, sizes beyond the machine's
-//! memory, huge thread counts, altitudes outside the standard atmosphere; a diverging `ftma
-//! fly` exits 8 with its CSV kept; a very long flight streams its rows; empty `--params-json`
-//! and a bad `--jsbsim-root` are named.
+//! Hostile sizes, ranges and faults: crossed task limits, sizes beyond the machine's memory,
+//! huge thread counts and altitudes outside the standard atmosphere refused up front, naming
+//! the key or flag and the bound, before anything is written; a diverging `ftma fly` exits 8
+//! with its CSV kept; a very long flight streams its rows; initial tank contents clamped or
+//! refused, a failed trim naming its start; a failed write leaving meta.json "failed" and no
+//! partial files; empty `--params-json` and a bad `--jsbsim-root` named.
 
 use crate::common;
 
@@ -260,4 +261,50 @@ fn initial_tank_contents_are_clamped_or_refused_and_a_failed_trim_names_its_star
     let (c, err) = run(&["trim", "--aircraft", &toy(), "--mach", "0.05"]);
     assert_eq!(c, 5, "{err}");
     assert!(err.contains("the start: 8000 ft, Mach 0.05, weight"), "{err}");
+}
+
+/// Every file under `dir`, recursively.
+fn files_under(dir: &std::path::Path) -> Vec<PathBuf> {
+    let mut out = vec![];
+    for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            out.extend(files_under(&p));
+        } else {
+            out.push(p);
+        }
+    }
+    out
+}
+
+/// A write that fails (here a file-size limit of 8 KiB, which fails writes as a full disk
+/// does, without needing one) ends `ftma train` with the file named (exit 1), meta.json
+/// "failed" rather than "running", no temporary files and no partial trajectory CSV.
+#[test]
+fn a_failed_write_leaves_meta_failed_and_no_partial_files() {
+    if common::jsbsim_root_or_skip("a_failed_write_leaves_meta_failed_and_no_partial_files").is_none() {
+        return;
+    }
+    let out = tmp("full-disk");
+    let smoke = common::repo().join("configs/smoke.toml");
+    let cmd = format!(
+        "trap '' XFSZ; ulimit -f 8; exec '{FTMA}' train --config '{}' --out '{}' --backend cpu --quiet",
+        smoke.display(),
+        out.display()
+    );
+    let o = Command::new("bash").args(["-c", &cmd]).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("File too large") && err.contains(out.to_str().unwrap()), "{err}");
+    let meta: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("meta.json")).unwrap()).unwrap();
+    assert_eq!(meta["status"], "failed");
+    for f in files_under(&out) {
+        let name = f.file_name().unwrap().to_string_lossy().to_string();
+        assert!(!name.contains(".tmp"), "temporary file left: {}", f.display());
+        if f.parent().unwrap().ends_with("trajectories") {
+            let text = std::fs::read_to_string(&f).unwrap();
+            assert!(text.ends_with('\n') && text.lines().count() > 100, "partial trajectory {}", f.display());
+        }
+    }
+    let _ = std::fs::remove_dir_all(&out);
 }

@@ -1,6 +1,6 @@
 //! `ftma train` and `ftma eval` end to end on configs/smoke.toml: files, schemas, summary
 //! keys, meta.json, checkpoints that `ftma eval` loads, determinism (golden hash), bad
-//! configs; `ftma config show`.
+//! configs, SIGTERM; `ftma config show`.
 
 use crate::common;
 
@@ -358,4 +358,44 @@ fn the_evolution_strategy_path_imitates_then_searches_deterministically() {
     for d in [a, b, c] {
         let _ = std::fs::remove_dir_all(d);
     }
+}
+
+/// SIGTERM stops `ftma train` like a sweep (it used to leave meta.json "running"): after the
+/// trial in flight the agents as trained so far are saved as checkpoints `ftma eval` reads,
+/// meta.json says "interrupted", and the exit code is 75.
+#[test]
+fn sigterm_stops_train_with_its_agents_saved_and_exit_75() {
+    if common::jsbsim_root_or_skip("sigterm_stops_train_with_its_agents_saved_and_exit_75").is_none() {
+        return;
+    }
+    let out = tmp("sigterm");
+    let smoke = common::repo().join("configs/smoke.toml");
+    let child = Command::new(FTMA)
+        .args(["train", "--config", smoke.to_str().unwrap(), "--out", out.to_str().unwrap(), "--backend", "cpu", "--set", "trials=100000"])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    while std::fs::read_to_string(out.join("metrics.csv")).map_or(0, |t| t.lines().count()) < 5 {
+        assert!(started.elapsed().as_secs() < 60, "no trials within 60 s");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let killed = Command::new("kill").args(["-TERM", &child.id().to_string()]).status().unwrap();
+    assert!(killed.success());
+    let o = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(75), "{stderr}");
+    assert!(stderr.contains("stopped after trial") && stderr.contains("checkpoints"), "{stderr}");
+    let meta: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("meta.json")).unwrap()).unwrap();
+    assert_eq!(meta["status"], "interrupted");
+    let side: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("checkpoints/agent000.json")).unwrap()).unwrap();
+    let done = side["trials"].as_u64().unwrap();
+    assert!((4..100_000).contains(&done), "{done} trials");
+    let ckpt = out.join("checkpoints/agent000.safetensors");
+    let e = Command::new(FTMA)
+        .args(["eval", "--checkpoint", ckpt.to_str().unwrap(), "--trials", "1", "--backend", "cpu", "--json"])
+        .output()
+        .unwrap();
+    assert!(e.status.success(), "{}", String::from_utf8_lossy(&e.stderr));
+    let _ = std::fs::remove_dir_all(&out);
 }
