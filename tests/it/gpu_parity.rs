@@ -195,3 +195,18 @@ fn a_gpu_flight_longer_than_one_history_chunk_streams_every_row() {
         }
     }
 }
+
+/// A batch too big for the adapter's storage buffers is a size to change (exit 3, naming the
+/// buffer, the sizes and the remedy), not a broken GPU (exit 7).
+#[test]
+fn a_batch_beyond_the_adapters_buffers_names_the_size_and_the_remedy() {
+    let Some(ctx) = gpu_support::context_or_skip("a_batch_beyond_the_adapters_buffers_names_the_size_and_the_remedy") else { return };
+    let p = common::repo().join("tests/data/toy/toy.xml");
+    let model = Arc::new(ftma::fdm::jsbsim::load(p.to_str().unwrap(), None).unwrap());
+    let max = ctx.limits.max_storage_buffer_binding_size as usize;
+    let n = max / (4 * model.n_slots()) + 1;
+    let e = GpuBatch::new(ctx, model, n, TaskSpec::none()).err().expect("a state buffer beyond the limit is refused");
+    assert_eq!(e.exit_code(), 3, "{e}");
+    let m = e.to_string();
+    assert!(m.contains("the state buffer") && m.contains("MiB per storage buffer") && m.contains("fewer instances"), "{m}");
+}

@@ -174,10 +174,19 @@ impl GpuBatch {
         let max = self.ctx.limits.max_storage_buffer_binding_size;
         let size = size.max(4).div_ceil(4) * 4;
         if k != bind::PARAMS as usize && size > max {
-            return Err(Error::Gpu(format!(
-                "buffer {k} needs {} MiB, more than the adapter's {} MiB per storage buffer (use fewer instances or a smaller history budget)",
-                size >> 20,
-                max >> 20
+            // Too big for this device is a size to change, not a broken GPU: exit 3, as a run
+            // beyond the memory limit.
+            let (what, remedy) = match k as u32 {
+                bind::X => ("state", "fly fewer instances at once (agents × flights per agent, or --instances)"),
+                bind::HIST => ("history", "lower FTMA_GPU_HISTORY_MB (the history is then flown in more chunks) or fly fewer instances"),
+                bind::NET | bind::AG => ("network", "train fewer agents or a smaller network.hidden"),
+                _ => ("a", "fly fewer instances at once"),
+            };
+            return Err(Error::Config(format!(
+                "the {what} buffer (binding {k}) needs {} MiB, more than the {} MiB per storage buffer that the GPU adapter {} allows: {remedy}",
+                size.div_ceil(1 << 20),
+                max >> 20,
+                self.ctx.desc.name
             )));
         }
         let usage = if k == bind::PARAMS as usize {
