@@ -51,7 +51,7 @@ fn plan_expands_the_grid_with_stable_ids() {
     assert_eq!(a.members.len(), 8);
     assert_eq!(a.keys, vec!["learning.lambda".to_string(), "network.learning_rate".to_string()]);
     assert_eq!(ids(&a).iter().collect::<BTreeSet<_>>().len(), 8, "ids are unique");
-    assert!(a.members.iter().all(|m| m.id.len() == 10 && m.id.chars().all(|c| c.is_ascii_hexdigit())));
+    assert!(a.members.iter().all(|m| m.id.len() == 16 && m.id.chars().all(|c| c.is_ascii_hexdigit())));
     // Seeds are the sweep seed plus the repeat; every member's config carries its own values.
     for m in &a.members {
         assert_eq!(m.seed, 7 + m.repeat as u64);
@@ -63,7 +63,9 @@ fn plan_expands_the_grid_with_stable_ids() {
     // The id hashes the canonical overrides and seed: a fixed value for a fixed member.
     let first = &a.members[0];
     assert_eq!((first.seed, first.cfg.learning.lambda, first.cfg.network.learning_rate), (7, 0.4, 3e-4));
-    assert_eq!(first.id, "3cdd34603f", "member ids must not change between builds");
+    assert_eq!(first.id, "3cdd34603f772f5d", "member ids must not change between builds");
+    // The 10-digit id of versions before ids were widened is its first 10 digits.
+    assert!(ftma::sweep::plan::same_member("3cdd34603f", &first.id));
     // Re-planning gives the same ids; so does the same spec written differently.
     let again = Plan::load(&spec(&d, "a.toml", GRID)).unwrap();
     assert_eq!(ids(&again), ids(&a));
