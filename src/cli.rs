@@ -97,6 +97,16 @@ pub enum ConfigCommand {
     /// (default, file or --set) and the default beside changed values; the output is a
     /// config file `ftma train --config` accepts.
     Show(ConfigShowArgs),
+    /// Print a starter config to stdout (`ftma config init paper-x31a > my.toml`): an embedded
+    /// preset's text, comments included. Without PRESET, configs/default.toml (every key with
+    /// its default and unit); `--list` names the presets.
+    Init {
+        /// A preset's name (default: default).
+        preset: Option<String>,
+        /// List the embedded presets (name, path, content hash) instead.
+        #[arg(long)]
+        list: bool,
+    },
 }
 
 #[derive(Debug, Clone, Args)]
@@ -368,10 +378,21 @@ pub enum AircraftCommand {
         #[arg(long, env = "JSBSIM_ROOT")]
         jsbsim_root: Option<PathBuf>,
     },
-    /// List the aircraft under the JSBSim root.
+    /// List the aircraft under the JSBSim root (the embedded ones: `ftma aircraft export --help`).
     List {
         #[arg(long, env = "JSBSIM_ROOT")]
         jsbsim_root: Option<PathBuf>,
+    },
+    /// Write an embedded aircraft (x31a, f106) as JSBSim files: DIR/NAME/NAME.xml and
+    /// DIR/NAME/Engines/ (JSBSim flies it with DIR as its aircraft path).
+    Export {
+        /// The embedded aircraft's name.
+        name: String,
+        /// The directory to write into (created if missing).
+        dir: PathBuf,
+        /// Replace files already at DIR/NAME (default: refuse, exit 2).
+        #[arg(long)]
+        overwrite: bool,
     },
 }
 

@@ -70,6 +70,7 @@ pub mod commands;
 pub mod config;
 pub mod error;
 pub mod fdm;
+pub mod hash;
 pub mod host;
 pub mod log;
 pub mod report;

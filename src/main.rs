@@ -28,6 +28,7 @@ fn main() -> ExitCode {
         },
         Command::Plot(a) => commands::plot::run(a),
         Command::Config { what: ConfigCommand::Show(a) } => commands::config::show(a),
+        Command::Config { what: ConfigCommand::Init { preset, list } } => commands::config::init(preset.as_deref(), *list),
         Command::Completions { shell } => {
             let mut script = Vec::new();
             clap_complete::generate(*shell, &mut <Cli as clap::CommandFactory>::command(), "ftma", &mut script);
@@ -37,6 +38,7 @@ fn main() -> ExitCode {
             commands::check::run(aircraft, jsbsim_root.as_deref())
         }
         Command::Aircraft { what: AircraftCommand::List { jsbsim_root } } => commands::check::list(jsbsim_root.as_deref()),
+        Command::Aircraft { what: AircraftCommand::Export { name, dir, overwrite } } => commands::check::export(name, dir, *overwrite),
     };
     match result {
         Ok(text) => {

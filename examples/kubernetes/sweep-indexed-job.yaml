@@ -37,12 +37,13 @@ spec:
       terminationGracePeriodSeconds: 120
       containers:
         - name: ftma
-          # An image with the ftma binary and the repository's configs/ at /opt/ftma/configs
-          # (a spec's base is relative to the spec; the project aircraft are configs/aircraft/),
-          # plus the jsbsim Python package for JSBSim's own aircraft.
+          # The image the repository's Containerfile builds (`podman build -t ftma -f Containerfile .`,
+          # then push it where the cluster pulls from): the binary holds the project's aircraft
+          # and presets, so the embedded spec `sweeps/smoke-lr-lambda` runs with no files; the
+          # image's jsbsim package provides JSBSim's own aircraft. A spec of your own: mount it
+          # and give its path instead.
           image: ghcr.io/example/ftma:latest
-          workingDir: /opt/ftma
-          command: ["ftma", "sweep", "run", "configs/sweeps/smoke-lr-lambda.toml", "--out", "/runs/smoke-lr-lambda", "--threads", "4"]
+          command: ["ftma", "sweep", "run", "sweeps/smoke-lr-lambda", "--out", "/runs/smoke-lr-lambda", "--threads", "4"]
           env:
             - name: FTMA_SHARDS
               value: "8"                       # = completions

@@ -4,6 +4,11 @@
 # SLURM_ARRAY_TASK_MIN and SLURM_ARRAY_TASK_STEP, so --array=1-8 or 0-14:2 work too) and
 # SLURM_ARRAY_TASK_COUNT, and logs which shard it took. Shard i runs members i, i+n, i+2n, ...
 #
+# The binary: `cargo install --path .` (from a checkout) puts ftma in ~/.cargo/bin; it holds
+# the project's aircraft and presets, so the nodes need no checkout (SPEC may be a file of
+# your own or an embedded spec's name, e.g. sweeps/smoke-lr-lambda). JSBSim's own aircraft
+# come from the jsbsim Python package (FTMA_PYTHON names a Python that has it).
+#
 #   ftma sweep plan configs/sweeps/smoke-lr-lambda.toml    # check the plan and its size first
 #   sbatch examples/slurm/sweep.sbatch                      # then submit
 #   ftma sweep collect runs/smoke-lr-lambda                 # when done: results.csv

@@ -44,3 +44,27 @@ pub fn list(root: Option<&Path>) -> Result<String, Error> {
     }
     Ok(names.join("\n"))
 }
+
+/// Runs `ftma aircraft export NAME DIR`: writes an embedded aircraft as JSBSim files and says
+/// where (one JSON line). Files already at DIR/NAME are kept unless `overwrite`.
+pub fn export(name: &str, dir: &Path, overwrite: bool) -> Result<String, Error> {
+    use crate::fdm::jsbsim::embedded;
+    let Some(a) = embedded::AIRCRAFT.iter().find(|a| a.name == name) else {
+        let names: Vec<&str> = embedded::AIRCRAFT.iter().map(|a| a.name).collect();
+        return Err(Error::Usage(format!("'{name}' is not an embedded aircraft ({})", names.join(", "))));
+    };
+    let target = dir.join(a.name);
+    if target.exists() && !overwrite {
+        return Err(Error::Usage(format!(
+            "{} already exists; choose another DIR or pass --overwrite to replace its files",
+            target.display()
+        )));
+    }
+    let main = embedded::export(a, dir)?;
+    super::json_line(&serde_json::json!({
+        "aircraft": a.name,
+        "main": main.display().to_string(),
+        "files": a.files.len(),
+        "fnv1a64": a.content_hash(),
+    }))
+}

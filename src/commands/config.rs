@@ -15,6 +15,23 @@ pub fn layers_of(flags: &crate::cli::ConfigLayers) -> Layers {
     Layers { file: flags.config.clone(), params_json: flags.params_json.clone(), set: flags.set.clone() }
 }
 
+/// Runs `ftma config init [PRESET]`: an embedded preset's text (default: default), or with
+/// `list` the presets, one per line (name, repository path, content hash).
+pub fn init(preset: Option<&str>, list: bool) -> Result<String, Error> {
+    use crate::config::presets::PRESETS;
+    if list {
+        return Ok(PRESETS.iter().map(|p| format!("{}\t{}\t{}", p.name, p.path, p.content_hash())).collect::<Vec<_>>().join("\n"));
+    }
+    let name = preset.unwrap_or("default");
+    match crate::config::presets::find(std::path::Path::new(name)) {
+        Some(p) => Ok(p.text.trim_end().to_string()),
+        None => {
+            let names: Vec<&str> = PRESETS.iter().map(|p| p.name).collect();
+            Err(Error::Usage(format!("'{name}' is not a preset ({})", names.join(", "))))
+        }
+    }
+}
+
 /// Runs `ftma config show`.
 pub fn show(args: &ConfigShowArgs) -> Result<String, Error> {
     let (_, entries) = entries(&layers_of(&args.layers))?;

@@ -32,7 +32,7 @@ impl Layers {
     /// The config file's name and text: [`Layers::file`], else the embedded default preset.
     pub fn file_text(&self) -> Result<(String, String), Error> {
         Ok(match &self.file {
-            Some(p) => (p.display().to_string(), std::fs::read_to_string(p).map_err(|e| Error::io(p, e))?),
+            Some(p) => super::presets::read(p)?,
             None => (DEFAULT_PRESET.0.to_string(), DEFAULT_PRESET.1.to_string()),
         })
     }

@@ -12,6 +12,7 @@ pub mod memory;
 pub mod params_json;
 pub mod pbt;
 pub mod pqn;
+pub mod presets;
 pub mod provenance;
 mod sections;
 mod serves;

@@ -130,7 +130,7 @@ pub(crate) fn run_batch(
     let mut batch_logs = Vec::new();
     for ((m, d), st) in members.iter().zip(&dirs).zip(states.iter_mut()) {
         std::fs::create_dir_all(d.join("trajectories")).map_err(|e| Error::io(d, e))?;
-        write_atomic(&d.join("config.toml"), &m.cfg.to_toml()?)?;
+        write_atomic(&d.join("config.toml"), &crate::train::meta::config_toml(&m.cfg)?)?;
         write_json(&d.join("member.json"), &member_json(m))?;
         write_member_meta(d, m, &opts.backend, (first > 0).then_some(first))?;
         let st = st.take();

@@ -30,7 +30,7 @@ pub(crate) fn run_es_member(
     let t0 = std::time::Instant::now();
     let dir = member_dir(out, &m.id);
     std::fs::create_dir_all(dir.join("trajectories")).map_err(|e| Error::io(&dir, e))?;
-    write_atomic(&dir.join("config.toml"), &m.cfg.to_toml()?)?;
+    write_atomic(&dir.join("config.toml"), &crate::train::meta::config_toml(&m.cfg)?)?;
     write_json(&dir.join("member.json"), &member_json(m))?;
     write_member_meta(&dir, m, &opts.backend, saved.as_ref().map(|s| s.trials_done).filter(|&g| g > 0))?;
     // The wall time of earlier segments (s), so a resumed member's covers them all.

@@ -78,11 +78,7 @@ pub fn display(v: &toml::Value) -> String {
 /// A stable 64-bit hash: FNV-1a, then MurmurHash3's finaliser so that a one-character
 /// change flips about half the bits (both fixed here, so ids are the same in every build).
 pub fn stable_hash(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in bytes {
-        h ^= *b as u64;
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
+    let mut h = crate::hash::fnv1a(crate::hash::FNV1A_OFFSET, bytes);
     h ^= h >> 33;
     h = h.wrapping_mul(0xff51_afd7_ed55_8ccd);
     h ^= h >> 33;
@@ -224,7 +220,7 @@ impl Plan {
     /// Reads a spec file and its base config, expands the members, and resolves and
     /// validates every member's configuration (errors name the key and the member).
     pub fn load(spec_path: &Path) -> Result<Plan, Error> {
-        let spec_text = std::fs::read_to_string(spec_path).map_err(|e| Error::io(spec_path, e))?;
+        let (_, spec_text) = crate::config::presets::read(spec_path)?;
         Self::from_text(spec_path, &spec_text)
     }
 
@@ -243,10 +239,9 @@ impl Plan {
         }
         let (base_name, base_text) = match &spec.base {
             Some(b) => {
-                let p = spec_path.parent().unwrap_or(Path::new(".")).join(b);
-                let text =
-                    std::fs::read_to_string(&p).map_err(|e| Error::Config(format!("{file}: base: cannot read {}: {e}", p.display())))?;
-                (p.display().to_string(), text)
+                let p = crate::config::presets::beside(spec_path, b);
+                crate::config::presets::read(&p)
+                    .map_err(|e| Error::Config(format!("{file}: base: {}", e.to_string().trim_start_matches("config: "))))?
             }
             None => (crate::config::DEFAULT_PRESET.0.to_string(), crate::config::DEFAULT_PRESET.1.to_string()),
         };

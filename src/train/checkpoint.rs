@@ -10,6 +10,7 @@
 //! configuration.
 
 use crate::agent::network::QNet;
+use crate::hash::{fnv1a, FNV1A_OFFSET};
 
 /// Tensors by name: (shape, values).
 pub type Tensors = BTreeMap<String, (Vec<usize>, Vec<f32>)>;
@@ -23,20 +24,11 @@ use std::path::Path;
 /// The metadata key of a file's checksum.
 pub const CHECKSUM_KEY: &str = "checksum";
 
-/// FNV-1a, 64 bits, continued from `h`.
-fn fnv1a(mut h: u64, bytes: &[u8]) -> u64 {
-    for b in bytes {
-        h ^= *b as u64;
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    h
-}
-
 /// The checksum of tensors and metadata (the `checksum` entry itself left out): FNV-1a 64
 /// over each tensor's name, shape and little-endian bytes, then each metadata key and value,
 /// in name order, every field length-prefixed; written as `fnv1a64:` and 16 hex digits.
 pub fn checksum(tensors: &Tensors, meta: &Meta) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut h = FNV1A_OFFSET;
     let field = |h: u64, b: &[u8]| fnv1a(fnv1a(h, &(b.len() as u64).to_le_bytes()), b);
     for (name, (shape, data)) in tensors {
         h = field(h, name.as_bytes());

@@ -72,6 +72,9 @@ pub struct RunMeta {
     pub agents: usize,
     pub trials: usize,
     pub aircraft: String,
+    /// Where the aircraft came from: {"file": path}, {"embedded": name, "fnv1a64": hash} or
+    /// {"jsbsim": name} (see [`aircraft_source`]).
+    pub aircraft_source: serde_json::Value,
     /// The sweep member id, for a member's directory.
     pub member: Option<String>,
     /// The trial a resumed member continued from (None: started from scratch).
@@ -110,6 +113,7 @@ impl RunMeta {
             agents: info.cfg.agents,
             trials: info.cfg.trials,
             aircraft: info.cfg.aircraft.name.clone(),
+            aircraft_source: aircraft_source(&info.cfg.aircraft.name),
             member: info.member.map(str::to_string),
             resumed_from_trial: info.resumed_from_trial,
             status: "running",
@@ -143,6 +147,30 @@ pub fn finish(dir: &Path, status: &str, wall_s: f64) -> Result<(), Error> {
         let text = serde_json::to_string_pretty(&v).unwrap_or_default();
         std::fs::write(&path, text).map_err(|_| e)
     })
+}
+
+/// Where the aircraft `name` resolves from, as [`crate::fdm::jsbsim::root::resolve_aircraft`]
+/// resolves it: a file on disk, one of the embedded aircraft (with its content hash), or a
+/// name under the JSBSim root.
+pub fn aircraft_source(name: &str) -> serde_json::Value {
+    if std::path::Path::new(name).is_file() {
+        return serde_json::json!({ "file": name });
+    }
+    match crate::fdm::jsbsim::embedded::find(name) {
+        Some(a) => serde_json::json!({ "embedded": a.name, "fnv1a64": a.content_hash() }),
+        None => serde_json::json!({ "jsbsim": name }),
+    }
+}
+
+/// A run's config.toml: a first comment saying where its aircraft came from (an embedded
+/// aircraft by name and content hash), then the resolved configuration.
+pub fn config_toml(cfg: &crate::config::TrainConfig) -> Result<String, Error> {
+    let source = aircraft_source(&cfg.aircraft.name);
+    let line = match (source["embedded"].as_str(), source["fnv1a64"].as_str()) {
+        (Some(n), Some(h)) => format!("# aircraft: the embedded {n} (fnv1a64 {h}; `ftma aircraft export {n} DIR` writes its files)\n"),
+        _ => String::new(),
+    };
+    Ok(line + &cfg.to_toml()?)
 }
 
 fn host() -> Host {

@@ -171,7 +171,7 @@ pub fn train(cfg: TrainConfig, out: Option<&Path>, report: &Reporting, backend: 
     let started = std::time::Instant::now();
     if let Some(o) = out {
         std::fs::create_dir_all(o).map_err(|e| Error::io(o, e))?;
-        std::fs::write(o.join("config.toml"), cfg.to_toml()?).map_err(|e| Error::io(o.join("config.toml"), e))?;
+        std::fs::write(o.join("config.toml"), crate::train::meta::config_toml(&cfg)?).map_err(|e| Error::io(o.join("config.toml"), e))?;
         let info = crate::train::meta::RunInfo { cfg: &cfg, backend, member: None, resumed_from_trial: None };
         crate::train::meta::RunMeta::start(&info).write(o)?;
     }

@@ -9,7 +9,7 @@ use std::path::Path;
 
 /// The layers, bottom first: a module may import from its own layer and those before it.
 const LAYERS: &[&[&str]] = &[
-    &["error", "rng", "stats", "host"],
+    &["error", "rng", "stats", "host", "hash"],
     &["log"],
     &["store"],
     &["fdm"],

@@ -16,6 +16,7 @@ mod gpu_train;
 mod hostile_bounds;
 mod hostile_parse;
 mod hostile_sweep;
+mod installed;
 mod jsbsim_match;
 mod layers;
 mod plot;

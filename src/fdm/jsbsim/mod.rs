@@ -11,6 +11,7 @@
 //! refused by name before it is opened.
 
 pub(crate) mod aircraft;
+pub mod embedded;
 pub(crate) mod fcs;
 pub(crate) mod function;
 pub(crate) mod lower;

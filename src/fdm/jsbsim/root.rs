@@ -1,5 +1,7 @@
 //! Finding JSBSim data: `--jsbsim-root`, then `JSBSIM_ROOT`, then the installed `jsbsim`
-//! Python package's root; and an aircraft by path or by name under that root.
+//! Python package's root; and an aircraft: a file on disk, else one of the project's
+//! embedded aircraft (by name or repository path, see [`super::embedded`]), else a name under
+//! that root.
 
 use crate::error::Error;
 use std::path::{Path, PathBuf};
@@ -29,21 +31,21 @@ pub fn python_package_root() -> Option<PathBuf> {
     p.is_dir().then_some(p)
 }
 
-/// Resolves `aircraft` (a path or a name) to its main file and the root for engines/systems.
+/// Resolves `aircraft` (a path or a name) to its main file and the root for engines/systems:
+/// a file on disk first, then an embedded aircraft (written to the cache), then a name under
+/// the JSBSim root.
 pub fn resolve_aircraft(aircraft: &str, explicit_root: Option<&Path>) -> Result<(PathBuf, Option<PathBuf>), Error> {
     let as_path = Path::new(aircraft);
     let looks_like_path = aircraft.ends_with(".xml") || aircraft.contains('/') || aircraft.contains('\\');
     if as_path.is_file() {
         return Ok((as_path.to_path_buf(), jsbsim_root(explicit_root)));
     }
-    // A relative path such as configs/aircraft/x31a/x31a.xml also resolves against the
-    // project's own tree, so the shipped configs work from any directory.
-    let in_repo = Path::new(env!("CARGO_MANIFEST_DIR")).join(aircraft);
-    if looks_like_path && as_path.is_relative() && in_repo.is_file() {
-        return Ok((in_repo, jsbsim_root(explicit_root)));
+    if let Some(embedded) = super::embedded::find(aircraft) {
+        return Ok((super::embedded::materialise(embedded)?, jsbsim_root(explicit_root)));
     }
     if looks_like_path {
-        return Err(Error::AircraftNotFound(format!("no file at '{aircraft}'")));
+        let names: Vec<&str> = super::embedded::AIRCRAFT.iter().map(|a| a.name).collect();
+        return Err(Error::AircraftNotFound(format!("no file at '{aircraft}' (the embedded aircraft are {})", names.join(", "))));
     }
     let Some(root) = jsbsim_root(explicit_root) else {
         return Err(Error::AircraftNotFound(format!(
