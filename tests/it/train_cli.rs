@@ -390,7 +390,8 @@ fn sigterm_stops_train_with_its_agents_saved_and_exit_75() {
     assert_eq!(meta["status"], "interrupted");
     let side: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("checkpoints/agent000.json")).unwrap()).unwrap();
     let done = side["trials"].as_u64().unwrap();
-    assert!((4..100_000).contains(&done), "{done} trials");
+    // Five lines of metrics.csv: the header and two trials of the two agents.
+    assert!((2..100_000).contains(&done), "{done} trials");
     let ckpt = out.join("checkpoints/agent000.safetensors");
     let e = Command::new(FTMA)
         .args(["eval", "--checkpoint", ckpt.to_str().unwrap(), "--trials", "1", "--backend", "cpu", "--json"])
