@@ -61,8 +61,8 @@ trait Segments {
     /// Writes `value` to `slot` of the instance.
     fn write(&mut self, slot: Slot, value: f32);
     /// Flies frames `done + 1 ..= done + n`, emitting a row after every frame whose number is
-    /// a multiple of `every` (a GPU may hold rows back until its chunk is full).
-    fn run(&mut self, done: usize, n: usize, every: usize, emit: &mut Emit) -> Result<(), Error>;
+    /// a multiple of the recording interval (a GPU may hold rows back until its chunk fills).
+    fn run(&mut self, done: usize, n: usize, emit: &mut Emit) -> Result<(), Error>;
     /// Emits the rows held back and says whether the state diverged.
     fn finish(self: Box<Self>, frames: usize, emit: &mut Emit) -> Result<bool, Error>;
 }
@@ -82,7 +82,7 @@ pub fn fly(
     let first: Vec<f32> = slots.iter().map(|s| start.get(*s, 0)).collect();
     let changes = schedule.map(|s| s.changes(frames)).unwrap_or_default();
     let mut exec: Box<dyn Segments> = match backend {
-        Backend::Cpu => Box::new(CpuSegments { batch: start, slots: slots.to_vec() }),
+        Backend::Cpu => Box::new(CpuSegments { batch: start, slots: slots.to_vec(), every }),
         #[cfg(feature = "gpu")]
         Backend::Gpu(ctx) => Box::new(gpu::GpuSegments::new(ctx.clone(), start, slots, frames, every, GPU_CHUNK_ROWS)?),
     };
@@ -113,7 +113,7 @@ pub fn fly(
         }
         let until = changes.get(next).map_or(frames, |&(frame, _)| frame - 1);
         let n = until.saturating_sub(done).max(1);
-        exec.run(done, n, every, &mut emit)?;
+        exec.run(done, n, &mut emit)?;
         done += n;
     }
     let diverged = exec.finish(frames, &mut emit)?;
@@ -125,6 +125,8 @@ pub fn fly(
 struct CpuSegments {
     batch: Batch,
     slots: Vec<Slot>,
+    /// Record every `every`-th frame.
+    every: usize,
 }
 
 impl Segments for CpuSegments {
@@ -132,11 +134,11 @@ impl Segments for CpuSegments {
         self.batch.set_all(slot, value);
     }
 
-    fn run(&mut self, done: usize, n: usize, every: usize, emit: &mut Emit) -> Result<(), Error> {
+    fn run(&mut self, done: usize, n: usize, emit: &mut Emit) -> Result<(), Error> {
         let mut row = Vec::with_capacity(self.slots.len());
         for k in done + 1..=done + n {
             self.batch.run(1, Mode::RUN);
-            if k % every == 0 {
+            if k % self.every == 0 {
                 row.clear();
                 row.extend(self.slots.iter().map(|s| self.batch.get(*s, 0)));
                 emit(&row)?;
@@ -238,7 +240,8 @@ mod gpu {
             self.gpu.set(slot, 0, value);
         }
 
-        fn run(&mut self, done: usize, n: usize, every: usize, emit: &mut Emit) -> Result<(), Error> {
+        fn run(&mut self, done: usize, n: usize, emit: &mut Emit) -> Result<(), Error> {
+            let every = self.every;
             // One simulated second per dispatch at most (see FRAMES_PER_DISPATCH), and no
             // dispatch past the frame that fills the chunk.
             let mut k = done;

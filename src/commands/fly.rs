@@ -109,7 +109,7 @@ pub fn run(args: &FlyArgs, device: &DeviceArgs) -> Result<String, Error> {
     let mut out = std::io::BufWriter::new(file);
     let io = |e| Error::io(&args.out, e);
     writeln!(out, "t,{}", p.names.join(",")).map_err(io)?;
-    let progress = Progress::new(p.frames);
+    let mut progress = Progress::new(p.frames);
     let mut write_row = |t: f64, vals: &[f32]| -> Result<(), Error> {
         write!(out, "{t}").map_err(io)?;
         for v in vals {
@@ -136,19 +136,26 @@ pub fn run(args: &FlyArgs, device: &DeviceArgs) -> Result<String, Error> {
 /// A progress line on stderr every 10 s of wall time for a long flight (none for a short one).
 struct Progress {
     started: std::time::Instant,
-    last: std::cell::Cell<f64>,
+    /// Wall time (s) of the last line.
+    last: f64,
+    /// Rows seen (the clock is read every 256th).
+    rows: u64,
     total_s: f64,
 }
 
 impl Progress {
     fn new(frames: usize) -> Self {
-        Progress { started: std::time::Instant::now(), last: std::cell::Cell::new(0.0), total_s: frames as f64 * DT as f64 }
+        Progress { started: std::time::Instant::now(), last: 0.0, rows: 0, total_s: frames as f64 * DT as f64 }
     }
 
-    fn tick(&self, t: f64) {
+    fn tick(&mut self, t: f64) {
+        self.rows += 1;
+        if !self.rows.is_multiple_of(256) {
+            return;
+        }
         let wall = self.started.elapsed().as_secs_f64();
-        if wall - self.last.get() >= 10.0 {
-            self.last.set(wall);
+        if wall - self.last >= 10.0 {
+            self.last = wall;
             crate::log::progress(format!("fly: t = {t:.1} of {:.1} s ({:.1}%)", self.total_s, 100.0 * t / self.total_s.max(1e-9)));
         }
     }

@@ -6,8 +6,14 @@ use crate::error::Error;
 use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, LazyLock};
 
-/// `ftma train`'s stop request, set by the signals (see [`register`]).
-pub static TRAIN_STOP: LazyLock<Arc<AtomicBool>> = LazyLock::new(|| Arc::new(AtomicBool::new(false)));
+/// `ftma train`'s stop request, set by the signals (see [`train_stop`]).
+static TRAIN_STOP: LazyLock<Arc<AtomicBool>> = LazyLock::new(|| Arc::new(AtomicBool::new(false)));
+
+/// Registers the signals for `ftma train` and returns its stop request (set by the first).
+pub fn train_stop() -> Result<&'static AtomicBool, Error> {
+    register(&TRAIN_STOP, &Arc::new(AtomicBool::new(false)))?;
+    Ok(&TRAIN_STOP)
+}
 
 /// Registers the signals: each sets `signalled` and `stop`; one arriving while `signalled`
 /// is set exits the process with status 1.

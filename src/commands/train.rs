@@ -26,8 +26,7 @@ pub fn run(a: &TrainArgs, adapter: &AdapterArgs) -> Result<String, Error> {
     if let Some(o) = &a.out {
         out_dir::prepare(o, a.overwrite)?;
     }
-    let stop: &'static std::sync::atomic::AtomicBool = &super::signals::TRAIN_STOP;
-    super::signals::register(&super::signals::TRAIN_STOP, &std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false)))?;
+    let stop = super::signals::train_stop()?;
     let report = Reporting { quiet: a.quiet || a.json, progress: a.progress, tensorboard: a.tensorboard, stop: Some(stop) };
     let summary = crate::train::train(cfg, a.out.as_deref(), &report, &backend)?;
     if a.json {

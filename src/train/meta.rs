@@ -153,12 +153,11 @@ pub fn finish(dir: &Path, status: &str, wall_s: f64) -> Result<(), Error> {
 /// resolves it: a file on disk, one of the embedded aircraft (with its content hash), or a
 /// name under the JSBSim root.
 pub fn aircraft_source(name: &str) -> serde_json::Value {
-    if std::path::Path::new(name).is_file() {
-        return serde_json::json!({ "file": name });
-    }
-    match crate::fdm::jsbsim::embedded::find(name) {
-        Some(a) => serde_json::json!({ "embedded": a.name, "fnv1a64": a.content_hash() }),
-        None => serde_json::json!({ "jsbsim": name }),
+    use crate::fdm::jsbsim::root::{source_of, AircraftSource};
+    match source_of(name) {
+        AircraftSource::File(_) => serde_json::json!({ "file": name }),
+        AircraftSource::Embedded(a) => serde_json::json!({ "embedded": a.name, "fnv1a64": a.content_hash() }),
+        AircraftSource::Jsbsim => serde_json::json!({ "jsbsim": name }),
     }
 }
 

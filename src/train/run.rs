@@ -178,9 +178,8 @@ pub fn train(cfg: TrainConfig, out: Option<&Path>, report: &Reporting, backend: 
     let progress = if report.quiet { ProgressMode::Never } else { report.progress };
     let report = Reporting { progress, ..*report };
     // A panic inside the run still marks meta.json "failed" as it unwinds.
-    let guard = out.map(|o| FailedOnUnwind { dir: o, started });
+    let _unwinding = out.map(|o| FailedOnUnwind { dir: o, started });
     let result = train_into(cfg, out, &report, backend, started);
-    std::mem::forget(guard);
     if let Some(o) = out {
         let status = match &result {
             Ok(_) => "complete",
@@ -195,8 +194,8 @@ pub fn train(cfg: TrainConfig, out: Option<&Path>, report: &Reporting, backend: 
     result
 }
 
-/// Marks a run's meta.json "failed" when dropped, i.e. while a panic unwinds through
-/// [`train`] (an orderly end forgets it and writes its own status).
+/// Marks a run's meta.json "failed" when dropped while a panic unwinds through [`train`] (an
+/// orderly end has written its own status and drops it without a word).
 struct FailedOnUnwind<'a> {
     dir: &'a Path,
     started: std::time::Instant,
@@ -204,7 +203,9 @@ struct FailedOnUnwind<'a> {
 
 impl Drop for FailedOnUnwind<'_> {
     fn drop(&mut self) {
-        let _ = crate::train::meta::finish(self.dir, "failed", self.started.elapsed().as_secs_f64());
+        if std::thread::panicking() {
+            let _ = crate::train::meta::finish(self.dir, "failed", self.started.elapsed().as_secs_f64());
+        }
     }
 }
 

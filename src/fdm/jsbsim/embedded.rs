@@ -89,20 +89,15 @@ pub fn cache_dir() -> PathBuf {
 }
 
 /// The main file of `a` in the cache (`CACHE/aircraft-HASH/NAME/NAME.xml`), written there
-/// first when missing or different (a file edited in the cache is rewritten).
+/// first when missing or different (a file edited in the cache is rewritten). An error names
+/// the cache file (`FTMA_CACHE_DIR` moves the cache).
 pub fn materialise(a: &EmbeddedAircraft) -> Result<PathBuf, Error> {
     let dir = cache_dir().join(format!("aircraft-{}", a.content_hash()));
     let current = a.files.iter().all(|(rel, text)| std::fs::read(dir.join(a.name).join(rel)).is_ok_and(|b| b == text.as_bytes()));
     if current {
         return Ok(dir.join(a.name).join(a.files[0].0));
     }
-    export(a, &dir).map_err(|e| match e {
-        Error::Io { path, source } => Error::Io {
-            path: PathBuf::from(format!("{} (the cache of embedded aircraft; set FTMA_CACHE_DIR to move it)", path.display())),
-            source,
-        },
-        other => other,
-    })
+    export(a, &dir)
 }
 
 #[cfg(test)]

@@ -31,17 +31,38 @@ pub fn python_package_root() -> Option<PathBuf> {
     p.is_dir().then_some(p)
 }
 
-/// Resolves `aircraft` (a path or a name) to its main file and the root for engines/systems:
-/// a file on disk first, then an embedded aircraft (written to the cache), then a name under
-/// the JSBSim root.
-pub fn resolve_aircraft(aircraft: &str, explicit_root: Option<&Path>) -> Result<(PathBuf, Option<PathBuf>), Error> {
+/// Where an aircraft string resolves from, in the order [`resolve_aircraft`] tries them.
+#[derive(Debug)]
+pub enum AircraftSource {
+    /// A file on disk at that path.
+    File(PathBuf),
+    /// One of the project's aircraft inside the binary.
+    Embedded(&'static super::embedded::EmbeddedAircraft),
+    /// Neither: a path that is missing, or a name under the JSBSim root.
+    Jsbsim,
+}
+
+/// Where `aircraft` resolves from: a file on disk first, then an embedded aircraft, then the
+/// JSBSim root.
+pub fn source_of(aircraft: &str) -> AircraftSource {
     let as_path = Path::new(aircraft);
-    let looks_like_path = aircraft.ends_with(".xml") || aircraft.contains('/') || aircraft.contains('\\');
     if as_path.is_file() {
-        return Ok((as_path.to_path_buf(), jsbsim_root(explicit_root)));
+        return AircraftSource::File(as_path.to_path_buf());
     }
-    if let Some(embedded) = super::embedded::find(aircraft) {
-        return Ok((super::embedded::materialise(embedded)?, jsbsim_root(explicit_root)));
+    match super::embedded::find(aircraft) {
+        Some(a) => AircraftSource::Embedded(a),
+        None => AircraftSource::Jsbsim,
+    }
+}
+
+/// Resolves `aircraft` (a path or a name) to its main file and the root for engines/systems
+/// ([`source_of`]; an embedded aircraft is written to the cache first).
+pub fn resolve_aircraft(aircraft: &str, explicit_root: Option<&Path>) -> Result<(PathBuf, Option<PathBuf>), Error> {
+    let looks_like_path = aircraft.ends_with(".xml") || aircraft.contains('/') || aircraft.contains('\\');
+    match source_of(aircraft) {
+        AircraftSource::File(p) => return Ok((p, jsbsim_root(explicit_root))),
+        AircraftSource::Embedded(a) => return Ok((super::embedded::materialise(a)?, jsbsim_root(explicit_root))),
+        AircraftSource::Jsbsim => {}
     }
     if looks_like_path {
         let names: Vec<&str> = super::embedded::AIRCRAFT.iter().map(|a| a.name).collect();

@@ -6,7 +6,7 @@
 use proptest::prelude::*;
 use std::time::{Duration, Instant};
 
-use super::{config, config_key, json_value, message, mutated, toml_value, xml_edit};
+use super::{config, config_key, json_value, message, mutated, toml_value, xml_edit, ENUM_WORDS};
 use ftma::Error;
 
 /// The default of a dotted key in configs/default.toml, if it has one.
@@ -30,34 +30,9 @@ fn typed_value(default: &toml::Value) -> BoxedStrategy<String> {
             .prop_map(|v| Value::Float(v).to_string())
             .boxed(),
         Value::Boolean(_) => any::<bool>().prop_map(|v| v.to_string()).boxed(),
-        Value::String(s) => prop_oneof![
-            Just(s),
-            prop::sample::select(vec![
-                "cpu",
-                "auto",
-                "full",
-                "longitudinal",
-                "table3",
-                "momentum",
-                "integral",
-                "waypoints",
-                "peng",
-                "watkins",
-                "sarsa",
-                "qlambda",
-                "es",
-                "pqn",
-                "frozen",
-                "fresh",
-                "table1",
-                "fine",
-                "mean_reward",
-                "return"
-            ])
-            .prop_map(String::from),
-        ]
-        .prop_map(|v| Value::String(v).to_string())
-        .boxed(),
+        Value::String(s) => prop_oneof![Just(s), prop::sample::select(ENUM_WORDS.to_vec()).prop_map(String::from),]
+            .prop_map(|v| Value::String(v).to_string())
+            .boxed(),
         Value::Array(a) => {
             let n = a.len();
             let elems: Vec<BoxedStrategy<String>> = a.iter().map(typed_value).collect();

@@ -128,37 +128,40 @@ fn config_key() -> impl Strategy<Value = String> {
     (0..config_keys().len()).prop_map(|i| config_keys()[i].clone())
 }
 
+/// The words the configuration's string keys take (backends, trims, costs, learning rules,
+/// tableaus, …), for generators of near-valid values.
+pub const ENUM_WORDS: &[&str] = &[
+    "cpu",
+    "auto",
+    "full",
+    "longitudinal",
+    "table3",
+    "momentum",
+    "integral",
+    "waypoints",
+    "peng",
+    "watkins",
+    "sarsa",
+    "qlambda",
+    "es",
+    "pqn",
+    "frozen",
+    "fresh",
+    "table1",
+    "fine",
+    "mean_reward",
+    "return",
+];
+
 /// Values as TOML text (or bare words, which `--set` reads as strings).
 fn toml_value() -> impl Strategy<Value = String> {
-    let word = prop::sample::select(vec![
-        "cpu",
-        "gpu",
-        "auto",
-        "full",
-        "longitudinal",
-        "table3",
-        "momentum",
-        "integral",
-        "waypoints",
-        "peng",
-        "watkins",
-        "sarsa",
-        "qlambda",
-        "es",
-        "pqn",
-        "frozen",
-        "fresh",
-        "table1",
-        "fine",
-        "mean_reward",
-        "return",
-        "h_err_ft",
-        "mach_err",
-        "f16",
-        "configs/aircraft/x31a/x31a.xml",
-        "true",
-        "false",
-    ]);
+    let word = prop::sample::select(
+        ENUM_WORDS
+            .iter()
+            .copied()
+            .chain(["gpu", "h_err_ft", "mach_err", "f16", "configs/aircraft/x31a/x31a.xml", "true", "false"])
+            .collect::<Vec<_>>(),
+    );
     let leaf = prop_oneof![
         3 => number_text(),
         2 => (0..40i64).prop_map(|v| v.to_string()),
