@@ -91,6 +91,15 @@ fn put(s: u32, v: f32) {
     X[s * P.n + lane] = v;
 }
 
+// The dispatch's loads and stores of the lane's private slot variables: empty here, where
+// every slot lives in X; the register generator (src/backend/gpu/codegen/registers/) makes
+// one pair per entry point from the liveness of its walk.
+fn state_load() {
+}
+
+fn state_store() {
+}
+
 fn g3(a: u32, b: u32, c: u32) -> vec3<f32> {
     return vec3<f32>(g(a), g(b), g(c));
 }

@@ -55,19 +55,17 @@ fn lift_coefficient() {
 fn aerodynamics() {
     let alpha = g(B_ALPHA_RAD);
     let beta = g(B_BETA_RAD);
-    let raw = g3(AERO_FORCE.x, AERO_FORCE.y, AERO_FORCE.z);
+    let raw = g3(AERO_FORCE_X, AERO_FORCE_Y, AERO_FORCE_Z);
     var native = raw;
     if AERO_AXES != 1u {
         native = vec3<f32>(-raw.x, raw.y, -raw.z);
     }
-    var ff = AERO_FORCE_FRAME;
-    var mf = AERO_MOMENT_FRAME;
+    let ff = AERO_FORCE_FRAME;
+    let mf = AERO_MOMENT_FRAME;
     var fb = vec3<f32>(0.0);
-    for (var k = 0u; k < 3u; k++) {
-        var e = vec3<f32>(0.0);
-        e[k] = native[k];
-        fb += to_body(ff[k], alpha, beta, e);
-    }
+    fb += to_body(ff.x, alpha, beta, vec3<f32>(native.x, 0.0, 0.0));
+    fb += to_body(ff.y, alpha, beta, vec3<f32>(0.0, native.y, 0.0));
+    fb += to_body(ff.z, alpha, beta, vec3<f32>(0.0, 0.0, native.z));
     let fw = body_to_wind(alpha, beta, fb);
     put(B_FBX_AERO, fb.x);
     put(B_FBY_AERO, fb.y);
@@ -75,13 +73,10 @@ fn aerodynamics() {
     put(B_FWX_AERO, -fw.x);
     put(B_FWY_AERO, fw.y);
     put(B_FWZ_AERO, -fw.z);
-    var ms = AERO_MOMENT;
     var mb = vec3<f32>(0.0);
-    for (var k = 0u; k < 3u; k++) {
-        var e = vec3<f32>(0.0);
-        e[k] = g(ms[k]);
-        mb += to_body(mf[k], alpha, beta, e);
-    }
+    mb += to_body(mf.x, alpha, beta, vec3<f32>(g(AERO_MOMENT_X), 0.0, 0.0));
+    mb += to_body(mf.y, alpha, beta, vec3<f32>(0.0, g(AERO_MOMENT_Y), 0.0));
+    mb += to_body(mf.z, alpha, beta, vec3<f32>(0.0, 0.0, g(AERO_MOMENT_Z)));
     let cg = g3(B_CG_X, B_CG_Y, B_CG_Z);
     let r = structural_to_body(g3(B_ARP_X, B_ARP_Y, B_ARP_Z), cg);
     let t = crossv(r, fb);

@@ -1,6 +1,6 @@
 // rollout.wgsl: one JSBSim frame (twin of `run_frame` in src/fdm/cpu/mod.rs), and the entry
 // points: `frames_main` (fly N frames, recording slots), `ops_main` (the FCS ops alone, for
-// parity tests), `reset_main` (every instance to its start) and `rollout_main` (decisions
+// parity tests), `reset_main` (every instance to its start, in X) and `rollout_main` (decisions
 // k0..k1 of a trial: observe, Q-network, ε-greedy, controls, 12 frames, cost, termination,
 // one history row each; twin of `fly` in src/train/trainer.rs). One invocation per instance.
 
@@ -33,16 +33,15 @@ fn frames_main(@builtin(global_invocation_id) gid: vec3<u32>) {
     if lane >= P.n {
         return;
     }
+    state_load();
     for (var f = 1u; f <= P.frames; f++) {
         run_frame(P.dt);
         let k = P.k0 + f;
         if P.n_rec > 0u && k % P.rec_every == 0u {
-            let row = k / P.rec_every - 1u - P.rec_row0;
-            for (var j = 0u; j < P.n_rec; j++) {
-                HIST[(row * P.n + lane) * P.n_rec + j] = g(REC[j]);
-            }
+            record_row(k / P.rec_every - 1u - P.rec_row0);
         }
     }
+    state_store();
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)
@@ -51,7 +50,9 @@ fn ops_main(@builtin(global_invocation_id) gid: vec3<u32>) {
     if lane >= P.n {
         return;
     }
+    state_load();
     fcs_ops();
+    state_store();
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)
@@ -71,7 +72,7 @@ fn reset_main(@builtin(global_invocation_id) gid: vec3<u32>) {
     rs.steps = 0u;
     rs.hold_left = 0u;
     rs.hold_action = 0u;
-    rs.prev_mach = g(B_MACH);
+    rs.prev_mach = STARTS[base + B_MACH];
     rs.mach_dot = 0.0;
     rs.integral = 0.0;
     ROLL[lane] = rs;
@@ -108,6 +109,7 @@ fn rollout_main(@builtin(global_invocation_id) gid: vec3<u32>) {
         hold = 1u;
     }
     let ddt = P.decision_dt;
+    state_load();
     for (var k = P.k0; k < P.k1; k++) {
         let rec = ((k - P.chunk_k0) * P.n + lane) * P.hist_stride;
         if rs.ended != 0u {
@@ -175,5 +177,6 @@ fn rollout_main(@builtin(global_invocation_id) gid: vec3<u32>) {
             write_final(a);
         }
     }
+    state_store();
     ROLL[lane] = rs;
 }

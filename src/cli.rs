@@ -12,6 +12,11 @@ pub struct Cli {
     /// Messages on stderr as plain lines or as JSON lines ({ts, level, msg}) for log collectors.
     #[arg(long, global = true, default_value = "text", value_parser = ["text", "json"], env = "FTMA_LOG_FORMAT")]
     pub log_format: String,
+    /// GPU kernel generator: registers (the default: slots in private variables, only the
+    /// carried state on the state buffer) or slots (every slot on the state buffer, the
+    /// generator before; kept for one release to compare).
+    #[arg(long, global = true, value_enum, env = "FTMA_GPU_CODEGEN")]
+    pub codegen: Option<crate::backend::Codegen>,
 }
 
 #[derive(Debug, Subcommand)]
@@ -382,6 +387,18 @@ pub enum AircraftCommand {
     List {
         #[arg(long, env = "JSBSIM_ROOT")]
         jsbsim_root: Option<PathBuf>,
+    },
+    /// Print the WGSL module the GPU executor generates to fly an aircraft (by `--codegen`),
+    /// or with --figures its static figures (state-buffer loads and stores per frame of both
+    /// generators, private variables, lines) as one JSON object.
+    Wgsl {
+        /// A path to an aircraft XML file, or a name under the JSBSim root.
+        aircraft: String,
+        #[arg(long, env = "JSBSIM_ROOT")]
+        jsbsim_root: Option<PathBuf>,
+        /// Print the static figures (JSON) instead of the module.
+        #[arg(long)]
+        figures: bool,
     },
     /// Write an embedded aircraft (x31a, f106) as JSBSim files: DIR/NAME/NAME.xml and
     /// DIR/NAME/Engines/ (JSBSim flies it with DIR as its aircraft path).

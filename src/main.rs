@@ -10,6 +10,9 @@ fn main() -> ExitCode {
     quiet_headless_vulkan_device_select();
     let cli = Cli::parse();
     ftma::log::set_json(cli.log_format == "json");
+    if let Some(c) = cli.codegen {
+        c.select();
+    }
     let result = match &cli.command {
         Command::Trim(a) => commands::trim::run(a),
         Command::Fly { args, device } => commands::fly::run(args, device),
@@ -39,6 +42,9 @@ fn main() -> ExitCode {
         }
         Command::Aircraft { what: AircraftCommand::List { jsbsim_root } } => commands::check::list(jsbsim_root.as_deref()),
         Command::Aircraft { what: AircraftCommand::Export { name, dir, overwrite } } => commands::check::export(name, dir, *overwrite),
+        Command::Aircraft { what: AircraftCommand::Wgsl { aircraft, jsbsim_root, figures } } => {
+            commands::check::wgsl(aircraft, jsbsim_root.as_deref(), *figures)
+        }
     };
     match result {
         Ok(text) => {

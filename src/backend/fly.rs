@@ -37,16 +37,23 @@ pub type RowSink<'a> = dyn FnMut(f64, &[f32]) -> Result<(), Error> + 'a;
 
 /// Flies `instances` copies of `state` (every slot of one instance of `model`) for `frames`
 /// frames on `backend`, with no schedule and nothing recorded; returns the wall time of the
-/// frames (s). The CPU executor runs on the current rayon pool; on a GPU, shader compilation
-/// and a warm-up second are excluded, and frames go in dispatches of one simulated second.
-pub fn time_frames(backend: &Backend, model: Arc<Model>, state: &[f32], instances: usize, frames: usize) -> Result<f64, Error> {
+/// frames (s) and, on a GPU, the kernel's generator and static figures (JSON). The CPU
+/// executor runs on the current rayon pool; on a GPU, shader compilation and a warm-up
+/// second are excluded, and frames go in dispatches of one simulated second.
+pub fn time_frames(
+    backend: &Backend,
+    model: Arc<Model>,
+    state: &[f32],
+    instances: usize,
+    frames: usize,
+) -> Result<(f64, Option<serde_json::Value>), Error> {
     let batch = crate::fdm::start::replicate(model, state, instances);
     match backend {
         Backend::Cpu => {
             let mut batch = batch;
             let started = std::time::Instant::now();
             batch.run(frames, Mode::RUN);
-            Ok(started.elapsed().as_secs_f64())
+            Ok((started.elapsed().as_secs_f64(), None))
         }
         #[cfg(feature = "gpu")]
         Backend::Gpu(ctx) => gpu::time_frames(ctx.clone(), &batch, frames),
@@ -159,6 +166,7 @@ mod gpu {
 
     use super::{Emit, Segments};
     use crate::backend::gpu::batch::{bind, FRAMES_PER_DISPATCH};
+    use crate::backend::gpu::codegen::{Keep, KernelOptions};
     use crate::backend::gpu::TaskSpec;
     use crate::backend::gpu::{GpuBatch, GpuContext};
     use crate::error::Error;
@@ -168,8 +176,8 @@ mod gpu {
     use std::sync::Arc;
 
     /// [`super::time_frames`] on a device.
-    pub fn time_frames(ctx: Arc<GpuContext>, batch: &Batch, frames: usize) -> Result<f64, Error> {
-        let mut gpu = GpuBatch::new(ctx, batch.model.clone(), batch.n, TaskSpec::none())?;
+    pub fn time_frames(ctx: Arc<GpuContext>, batch: &Batch, frames: usize) -> Result<(f64, Option<serde_json::Value>), Error> {
+        let mut gpu = GpuBatch::build(ctx, batch.model.clone(), batch.n, TaskSpec::none(), KernelOptions::flying())?;
         gpu.upload(batch);
         gpu.run(FRAMES_PER_DISPATCH, Mode::RUN)?;
         gpu.wait()?;
@@ -181,7 +189,7 @@ mod gpu {
             done += k;
         }
         gpu.wait()?;
-        Ok(started.elapsed().as_secs_f64())
+        Ok((started.elapsed().as_secs_f64(), Some(crate::backend::gpu::codegen::figures_json(&gpu.generated))))
     }
 
     pub struct GpuSegments {
@@ -210,7 +218,11 @@ mod gpu {
         ) -> Result<Self, Error> {
             // Frame numbers go to the device relative to the chunk's start, as u32.
             let chunk_rows = chunk_rows.min(frames / every).min(((u32::MAX / 2) as usize / every).max(1)).max(1);
-            let mut gpu = GpuBatch::new(ctx, start.model.clone(), 1, TaskSpec::none())?;
+            // The host reads the divergence flag and the frame counter back; rows are
+            // recorded on the device.
+            let keep = Keep::Only([b::DIVERGED, b::FRAME].into_iter().collect());
+            let options = KernelOptions { recorded: Some(slots.to_vec()), keep, ..KernelOptions::default() };
+            let mut gpu = GpuBatch::build(ctx, start.model.clone(), 1, TaskSpec::none(), options)?;
             gpu.upload(&start);
             gpu.set_record(slots, chunk_rows)?;
             Ok(GpuSegments { gpu, n_slots: slots.len(), every, chunk_rows, row0: 0, frame0: start.get(b::FRAME, 0) })

@@ -9,6 +9,7 @@
 //! module needs `cfg(feature = "gpu")`.
 
 pub mod adapter;
+pub mod codegen_choice;
 pub mod cpu;
 pub mod fly;
 #[cfg(feature = "gpu")]
@@ -18,6 +19,7 @@ pub mod rollout;
 
 pub use crate::config::BackendChoice;
 pub use adapter::{name_matches, AdapterDesc};
+pub use codegen_choice::Codegen;
 pub use history::{Episode, Step};
 pub use rollout::{Flights, Flown, NetPilot, Pilots, Rollout};
 
@@ -103,6 +105,22 @@ pub fn list_adapters() -> Vec<AdapterDesc> {
     #[cfg(not(feature = "gpu"))]
     {
         Vec::new()
+    }
+}
+
+/// The WGSL module the GPU executor generates to fly `model` (no task, the host reading the
+/// divergence flag and the frame counter back, as `ftma bench fdm` flies it) by the
+/// process-wide generator, and the static figures of both generators as JSON.
+pub fn kernel_module(model: &crate::fdm::ir::Model) -> Result<(String, serde_json::Value), Error> {
+    #[cfg(feature = "gpu")]
+    {
+        let g = gpu::codegen::generate(model, &gpu::TaskSpec::none(), &gpu::codegen::KernelOptions::flying())?;
+        Ok((g.source.clone(), gpu::codegen::figures_json(&g)))
+    }
+    #[cfg(not(feature = "gpu"))]
+    {
+        let _ = model;
+        Err(Error::Usage("ftma aircraft wgsl: this ftma was built without the `gpu` feature".into()))
     }
 }
 

@@ -27,6 +27,8 @@ pub struct FdmBench {
     /// "cpu" or "gpu", and the GPU adapter.
     pub backend: String,
     pub adapter: Option<crate::backend::AdapterDesc>,
+    /// On a GPU: the kernel's generator (`codegen`) and its static figures.
+    pub kernel: Option<serde_json::Value>,
 }
 
 /// Runs JSBSim's own benchmark (the oracle script) for the same aircraft and duration.
@@ -73,7 +75,7 @@ pub fn measure(
     }
     let state = start_state(&model, &Start::trimmed(InitialCondition::new(8000.0, Speed::Mach(0.6))))?;
     let frames = (seconds / DT as f64).round() as usize;
-    let wall_s =
+    let (wall_s, kernel) =
         crate::host::thread_pool(Some(threads))?.install(|| backend::fly::time_frames(backend, model, &state, instances, frames))?;
     let total = (frames * instances) as f64;
     let cpu = backend.is_cpu();
@@ -90,6 +92,7 @@ pub fn measure(
         ratio_per_core: None,
         backend: backend.name().into(),
         adapter: backend.adapter(),
+        kernel,
     })
 }
 
@@ -110,8 +113,10 @@ pub fn run(a: &BenchFdmArgs, device: &DeviceArgs) -> Result<String, Error> {
         return super::json_line(&r);
     }
     if let Some(ad) = &r.adapter {
+        let k = r.kernel.clone().unwrap_or_default();
+        let f = |key: &str| k[key].as_f64().unwrap_or(f64::NAN);
         return Ok(format!(
-            "aircraft {}  instances {}  gpu {} ({}, {}, driver {} {})\nftma frames/s {:.0}  ({} frames each, {:.3} s)",
+            "aircraft {}  instances {}  gpu {} ({}, {}, driver {} {})\nftma frames/s {:.0}  ({} frames each, {:.3} s)\ncodegen {}: state loads + stores per frame {:.1} (slots generator {:.0}), {} private variables",
             r.aircraft,
             r.instances,
             ad.name,
@@ -121,7 +126,11 @@ pub fn run(a: &BenchFdmArgs, device: &DeviceArgs) -> Result<String, Error> {
             ad.driver_info,
             r.frames_per_second,
             r.frames,
-            r.wall_s
+            r.wall_s,
+            k["codegen"].as_str().unwrap_or("?"),
+            f("state_loads_per_frame") + f("state_stores_per_frame"),
+            f("slots_state_loads_per_frame") + f("slots_state_stores_per_frame"),
+            f("private_variables")
         ));
     }
     let mut text = format!(

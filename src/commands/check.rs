@@ -68,3 +68,14 @@ pub fn export(name: &str, dir: &Path, overwrite: bool) -> Result<String, Error> 
         "fnv1a64": a.content_hash(),
     }))
 }
+
+/// `ftma aircraft wgsl`: the module the GPU executor generates to fly `aircraft` (by
+/// `--codegen`), or with `figures` its static figures as one JSON object.
+pub fn wgsl(aircraft: &str, root: Option<&Path>, figures: bool) -> Result<String, Error> {
+    let model = crate::fdm::jsbsim::load(aircraft, root)?;
+    let (source, fig) = crate::backend::kernel_module(&model)?;
+    if figures {
+        return super::json_line(&fig);
+    }
+    Ok(source.trim_end().to_string())
+}

@@ -2,7 +2,7 @@
 //! `s * n + i`, as one CPU chunk of width n), the model buffer, and the pipelines of the
 //! generated shader's entry points, built on first use.
 
-use super::codegen::{self, Generated, TaskSpec};
+use super::codegen::{self, Generated, KernelOptions, TaskSpec};
 use super::context::GpuContext;
 use super::layout::{AgentParams, Params, RollState, WORKGROUP_SIZE};
 use crate::error::Error;
@@ -25,10 +25,7 @@ pub mod bind {
     pub const COUNT: usize = 9;
 }
 
-/// Frames per `frames_main` dispatch at most, for callers that split long runs: one
-/// simulated second. Lavapipe silently stops an invocation after 65,535 loop iterations
-/// (about 960 F-16 frames); real GPUs have no such limit but gain nothing from longer ones.
-pub const FRAMES_PER_DISPATCH: usize = 120;
+pub use super::layout::FRAMES_PER_DISPATCH;
 
 /// Entry points of rollout.wgsl.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -60,6 +57,7 @@ pub struct GpuBatch {
     pub task: TaskSpec,
     pub n: usize,
     pub generated: Generated,
+    pub options: KernelOptions,
     pub params: Params,
     module: wgpu::ShaderModule,
     layout: wgpu::PipelineLayout,
@@ -95,10 +93,15 @@ pub fn compile(ctx: &GpuContext, label: &str, source: &str) -> Result<wgpu::Shad
 
 impl GpuBatch {
     /// `n` instances of `model` at its load-time state, for `task` (TaskSpec::none() to fly
-    /// only).
+    /// only), by the process-wide generator, every written slot kept.
     pub fn new(ctx: Arc<GpuContext>, model: Arc<Model>, n: usize, task: TaskSpec) -> Result<Self, Error> {
+        Self::build(ctx, model, n, task, KernelOptions::default())
+    }
+
+    /// [`Self::new`] with the kernel generated as `options` say.
+    pub fn build(ctx: Arc<GpuContext>, model: Arc<Model>, n: usize, task: TaskSpec, options: KernelOptions) -> Result<Self, Error> {
         let n = n.max(1);
-        let generated = codegen::generate(&model, &task)?;
+        let generated = codegen::generate(&model, &task, &options)?;
         let module = compile(&ctx, &format!("ftma {}", model.name), &generated.source)?;
         let d = &ctx.device;
         let mut entries = vec![wgpu::BindGroupLayoutEntry {
@@ -133,6 +136,7 @@ impl GpuBatch {
             task,
             n,
             generated,
+            options,
             module,
             layout,
             bgl,
@@ -382,8 +386,15 @@ impl GpuBatch {
         self.dispatch(Entry::Frames, &p)
     }
 
-    /// Sets the recorded slots and room for `rows` record rows.
+    /// Sets the recorded slots and room for `rows` record rows. A kernel of the register
+    /// generator records the slots it was generated for, and only those.
     pub fn set_record(&mut self, slots: &[u32], rows: usize) -> Result<(), Error> {
+        if self.generated.codegen == crate::backend::Codegen::Registers && self.options.recorded.as_deref() != Some(slots) {
+            return Err(Error::Gpu(format!(
+                "this kernel records {:?}, not {slots:?}: generate it with KernelOptions::recorded set to the slots to record",
+                self.options.recorded
+            )));
+        }
         self.ensure(bind::REC, (slots.len().max(1) * 4) as u64)?;
         self.write_words(bind::REC, 0, slots);
         self.ensure(bind::HIST, (rows.max(1) * self.n * slots.len().max(1) * 4) as u64)

@@ -181,3 +181,8 @@ pub fn end_of_code(c: u32) -> crate::task::termination::End {
         _ => End::TimeLimit,
     }
 }
+
+/// Frames per `frames_main` dispatch at most, for callers that split long runs: one
+/// simulated second. Lavapipe silently stops an invocation after 65,535 loop iterations
+/// (about 960 F-16 frames); real GPUs have no such limit but gain nothing from longer ones.
+pub const FRAMES_PER_DISPATCH: usize = 120;

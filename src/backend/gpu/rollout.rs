@@ -6,7 +6,7 @@
 //! once per trial, or in chunks of decisions when a trial's history exceeds the budget.
 
 use super::batch::{bind, Entry, GpuBatch};
-use super::codegen::TaskSpec;
+use super::codegen::{Keep, KernelOptions, TaskSpec};
 use super::context::GpuContext;
 use super::layout::{end_of_code, AgentParams, HistLayout, Params, RollState};
 use crate::backend::cpu;
@@ -58,7 +58,10 @@ impl GpuRollout {
         let task = TaskSpec::from_world(world, hidden_max);
         let fits = self.batch.as_ref().is_some_and(|b| b.n == n && b.task == task && Arc::ptr_eq(&b.model, &world.model));
         if !fits {
-            let mut b = GpuBatch::new(self.ctx.clone(), world.model.clone(), n, task)?;
+            // The host reads the history and the rollout states, never the slots: a dispatch
+            // stores only the state the next one carries on.
+            let options = KernelOptions { keep: Keep::Only(Default::default()), ..KernelOptions::default() };
+            let mut b = GpuBatch::build(self.ctx.clone(), world.model.clone(), n, task, options)?;
             b.prepare(&[Entry::Reset, Entry::Rollout])?;
             self.batch = Some(b);
             self.starts_written.clear();

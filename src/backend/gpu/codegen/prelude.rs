@@ -76,7 +76,7 @@ pub(super) fn model_prelude(out: &mut String, model: &Model) {
     let a = &model.aero;
     let _ = writeln!(
         out,
-        "const AERO_AXES: u32 = {}u;\nconst AERO_FORCE = vec3<u32>({}u, {}u, {}u);\nconst AERO_MOMENT = vec3<u32>({}u, {}u, {}u);\nconst AERO_FORCE_FRAME = vec3<u32>({}u, {}u, {}u);\nconst AERO_MOMENT_FRAME = vec3<u32>({}u, {}u, {}u);",
+        "const AERO_AXES: u32 = {}u;\nconst AERO_FORCE_X: u32 = {}u;\nconst AERO_FORCE_Y: u32 = {}u;\nconst AERO_FORCE_Z: u32 = {}u;\nconst AERO_MOMENT_X: u32 = {}u;\nconst AERO_MOMENT_Y: u32 = {}u;\nconst AERO_MOMENT_Z: u32 = {}u;\nconst AERO_FORCE_FRAME = vec3<u32>({}u, {}u, {}u);\nconst AERO_MOMENT_FRAME = vec3<u32>({}u, {}u, {}u);",
         match a.force_axes {
             ForceAxes::LiftDrag => 0,
             ForceAxes::BodyXyz => 1,
@@ -97,8 +97,8 @@ pub(super) fn model_prelude(out: &mut String, model: &Model) {
     );
 }
 
-/// The prelude constants of the task: history row layout, observation, tableau, envelope
-/// and cost.
+/// The prelude constants of the task: history row layout, observation (the reads generated
+/// as `observe_raw`), tableau, envelope and cost.
 pub(super) fn task_prelude(out: &mut String, t: &TaskSpec) {
     let a = t.tableau.len();
     let h = t.hist();
@@ -118,10 +118,19 @@ pub(super) fn task_prelude(out: &mut String, t: &TaskSpec) {
         h.mach(),
         h.valid()
     );
-    let _ = writeln!(out, "const OBS_SLOT = array<u32, 16>({});", t.obs_slot.iter().map(|s| u(*s)).collect::<Vec<_>>().join(", "));
-    let _ = writeln!(out, "const OBS_FACTOR = array<f32, 16>({});", lits(&t.obs_factor));
-    let _ = writeln!(out, "const OBS_MINUS = array<u32, 16>({});", t.obs_minus.iter().map(|s| u(*s)).collect::<Vec<_>>().join(", "));
-    let _ = writeln!(out, "const OBS_MINUS_ON = array<f32, 16>({});", lits(&t.obs_minus_on));
+    // The 16 raw inputs, slots inlined (observation.wgsl `observe`).
+    out.push_str("fn observe_raw(raw: ptr<function, array<f32, 16>>) {\n");
+    for i in 0..16 {
+        let _ = writeln!(
+            out,
+            "    (*raw)[{i}] = g({}) * {} - {} * g({});",
+            u(t.obs_slot[i]),
+            lit(t.obs_factor[i]),
+            lit(t.obs_minus_on[i]),
+            u(t.obs_minus[i])
+        );
+    }
+    out.push_str("}\n");
     let _ = writeln!(out, "const OBS_WRAP: u32 = {}u;", t.obs_wrap);
     let _ = writeln!(out, "const OBS_LO = array<f32, 16>({});", lits(&t.obs_lo));
     let _ = writeln!(out, "const OBS_HI = array<f32, 16>({});", lits(&t.obs_hi));

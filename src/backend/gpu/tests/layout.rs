@@ -15,7 +15,7 @@ fn toy() -> crate::fdm::ir::Model {
 }
 
 fn module() -> (naga::Module, naga::proc::Layouter) {
-    let gen = codegen::generate(&toy(), &TaskSpec::none()).unwrap();
+    let gen = codegen::generate(&toy(), &TaskSpec::none(), &Default::default()).unwrap();
     let module = naga::front::wgsl::parse_str(&gen.source).unwrap_or_else(|e| panic!("{}", e.emit_to_string(&gen.source)));
     naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
         .validate(&module)
@@ -158,7 +158,7 @@ fn shared_constants_and_workgroup_sizes_match() {
 
 #[test]
 fn every_fixed_shader_parses_in_the_module() {
-    let gen = codegen::generate(&toy(), &TaskSpec::none()).unwrap();
+    let gen = codegen::generate(&toy(), &TaskSpec::none(), &Default::default()).unwrap();
     for (name, _) in codegen::FIXED {
         assert!(gen.source.contains(&format!("// ---- shaders/{name} ----")), "{name}");
         assert!(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders").join(name).is_file(), "{name}");

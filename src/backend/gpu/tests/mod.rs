@@ -1,9 +1,11 @@
 //! The GPU backend's own tests, inside the crate because they read its internals (the
 //! generated module, the Rust-owned layouts, every op's emission): the layouts against the
 //! WGSL as built ([`layout`], naga, no GPU needed) and every IR op on the device against the
-//! CPU interpreter ([`ops`], lavapipe). A missing adapter skips a device test with a message,
+//! CPU interpreter ([`ops`], lavapipe), and the register generator against the slot
+//! generator ([`codegen`]). A missing adapter skips a device test with a message,
 //! and fails it under FTMA_REQUIRE_GPU=1.
 
+mod codegen;
 mod layout;
 mod ops;
 

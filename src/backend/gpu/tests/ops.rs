@@ -17,8 +17,8 @@ use std::collections::BTreeMap;
 
 const W: usize = 64;
 
-struct Builder {
-    m: Model,
+pub(super) struct Builder {
+    pub(super) m: Model,
     /// (op label, first slot written by it, count) for the report.
     labels: Vec<(String, Vec<u32>)>,
 }
@@ -46,7 +46,7 @@ fn toy() -> Model {
 }
 
 /// A model whose FCS is one or more ops of every kind, on fresh slots.
-fn op_model() -> Builder {
+pub(super) fn op_model() -> Builder {
     let mut m = toy();
     m.fcs.clear();
     let mut bl = Builder { m, labels: vec![] };
@@ -261,7 +261,7 @@ fn op_model() -> Builder {
 }
 
 /// Seeded random state: op inputs in [-3, 3] (some small integers, flags 0/1).
-fn random_state(m: &Model, seed: u64) -> Vec<f32> {
+pub(super) fn random_state(m: &Model, seed: u64) -> Vec<f32> {
     let ns = m.n_slots();
     let mut x = vec![0.0f32; ns * W];
     let mut rng = Pcg32::new(seed, 1);
