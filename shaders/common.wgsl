@@ -36,7 +36,7 @@ struct Params {
 struct AgentParams {
     w1_off: u32,
     w2_off: u32,
-    mask_off: u32,
+    stride: u32,
     hidden: u32,
     outputs: u32,
     output_bias: u32,
@@ -71,7 +71,7 @@ struct RollState {
 // Start states, one instance after another (n_slots each).
 @group(0) @binding(3) var<storage, read> STARTS: array<f32>;
 @group(0) @binding(4) var<storage, read> AG: array<AgentParams>;
-// Network weights and masks of every agent (offsets in AgentParams).
+// Network weights of every agent, interleaved across agents (offsets in AgentParams).
 @group(0) @binding(5) var<storage, read> NET: array<f32>;
 @group(0) @binding(6) var<storage, read_write> ROLL: array<RollState>;
 // History rows of a chunk of decisions (rollout) or recorded rows (fly).

@@ -1,5 +1,5 @@
 // tables.wgsl: breakpoint search and table look-ups, twin of src/fdm/cpu/ops/tables.rs
-// (`locate` and `op_locate` of the same names; `table1`/`table2` are `run_table` and
+// (`locate` and `op_locate` of the same names, the search binary here; `table1`/`table2` are `run_table` and
 // `table_value`). Axes and table values live in the model buffer M at offsets the generated
 // code inlines.
 
@@ -11,9 +11,17 @@ fn locate(off: u32, n: u32, v: f32) -> vec2<f32> {
     if v >= M[off + n - 1u] {
         return vec2<f32>(bitcast<f32>(n - 2u), 1.0);
     }
+    // Binary search for the interval with M[i] <= v < M[i + 1] (⌈log2 n⌉ steps; the same
+    // interval as the CPU's linear scan, which is unique on an ascending axis).
     var i = 0u;
-    while M[off + i + 1u] <= v {
-        i += 1u;
+    var hi = n - 1u;
+    while hi - i > 1u {
+        let mid = (i + hi) / 2u;
+        if M[off + mid] <= v {
+            i = mid;
+        } else {
+            hi = mid;
+        }
     }
     return vec2<f32>(bitcast<f32>(i), (v - M[off + i]) / (M[off + i + 1u] - M[off + i]));
 }
@@ -52,4 +60,27 @@ fn table2(off: u32, nr: u32, nc: u32, ri: u32, rf: u32, ci: u32, cf: u32) -> f32
     let a = v00 + fr * (v10 - v00);
     let bb = v01 + fr * (v11 - v01);
     return a + fc * (bb - a);
+}
+
+// A 3-D table whose np pages (1-D of n values, or 2-D nr × nc) lie `stride` values apart
+// from M[off]: the page index is an offset, the two pages around it blended by the page
+// fraction (0 beyond the last interval, as a page switch without a case gives).
+fn table3_1d(off: u32, stride: u32, np: u32, n: u32, ri: u32, rf: u32, pi: u32, pf: u32) -> f32 {
+    let k = gi(pi);
+    if k > np - 2u {
+        return 0.0;
+    }
+    let lo = table1(off + k * stride, n, ri, rf);
+    let hi = table1(off + (k + 1u) * stride, n, ri, rf);
+    return lo + g(pf) * (hi - lo);
+}
+
+fn table3_2d(off: u32, stride: u32, np: u32, nr: u32, nc: u32, ri: u32, rf: u32, ci: u32, cf: u32, pi: u32, pf: u32) -> f32 {
+    let k = gi(pi);
+    if k > np - 2u {
+        return 0.0;
+    }
+    let lo = table2(off + k * stride, nr, nc, ri, rf, ci, cf);
+    let hi = table2(off + (k + 1u) * stride, nr, nc, ri, rf, ci, cf);
+    return lo + g(pf) * (hi - lo);
 }

@@ -515,6 +515,20 @@ pub struct BenchFdmArgs {
     /// the per-core ratio.
     #[arg(long)]
     pub jsbsim: bool,
+    /// Give every instance its own elevator, aileron (±0.05) and throttle (±0.1) offsets from
+    /// the trimmed start, so no two fly alike.
+    #[arg(long)]
+    pub perturb: bool,
+    /// Timed repeats; frames/s is the best, every repeat is reported.
+    #[arg(long, default_value_t = 1)]
+    pub repeat: usize,
+    /// Each repeat flies blocks of --seconds until it has lasted this long (s).
+    #[arg(long, default_value_t = 0.0)]
+    pub min_wall: f64,
+    /// Read back every instance's frame counter, divergence flag and a few states after the
+    /// timing, fly sample instances again on the CPU, and report pass/fail (exit 1 on fail).
+    #[arg(long)]
+    pub verify: bool,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,

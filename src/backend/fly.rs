@@ -4,14 +4,13 @@
 //! any length holds at most one chunk of rows ([`GPU_CHUNK_ROWS`]) in memory. The loop splits
 //! the flight into segments between schedule changes; an executor only writes a value and
 //! runs a segment (the CPU frame by frame, a GPU in dispatches of at most one simulated
-//! second). [`time_frames`] is the frame benchmark of `ftma bench fdm` on either.
+//! second). The frame benchmark of `ftma bench fdm` is `frame_bench`.
 
 use crate::backend::Backend;
 use crate::error::Error;
 use crate::fdm::cpu::{Batch, Mode, DT};
 use crate::fdm::inputs::Schedule;
-use crate::fdm::ir::{Model, Slot};
-use std::sync::Arc;
+use crate::fdm::ir::Slot;
 
 /// Rows a GPU flight records on the device before they are read back and handed on (default
 /// 4,096: with 14 recorded properties, 224 KiB of device memory whatever the duration).
@@ -34,31 +33,6 @@ pub struct Recording {
 
 /// Where recorded rows go: called with (t in s, the recorded values) in time order.
 pub type RowSink<'a> = dyn FnMut(f64, &[f32]) -> Result<(), Error> + 'a;
-
-/// Flies `instances` copies of `state` (every slot of one instance of `model`) for `frames`
-/// frames on `backend`, with no schedule and nothing recorded; returns the wall time of the
-/// frames (s) and, on a GPU, the kernel's generator and static figures (JSON). The CPU
-/// executor runs on the current rayon pool; on a GPU, shader compilation and a warm-up
-/// second are excluded, and frames go in dispatches of one simulated second.
-pub fn time_frames(
-    backend: &Backend,
-    model: Arc<Model>,
-    state: &[f32],
-    instances: usize,
-    frames: usize,
-) -> Result<(f64, Option<serde_json::Value>), Error> {
-    let batch = crate::fdm::start::replicate(model, state, instances);
-    match backend {
-        Backend::Cpu => {
-            let mut batch = batch;
-            let started = std::time::Instant::now();
-            batch.run(frames, Mode::RUN);
-            Ok((started.elapsed().as_secs_f64(), None))
-        }
-        #[cfg(feature = "gpu")]
-        Backend::Gpu(ctx) => gpu::time_frames(ctx.clone(), &batch, frames),
-    }
-}
 
 /// A recorded row's values, handed on by an executor.
 type Emit<'a> = dyn FnMut(&[f32]) -> Result<(), Error> + 'a;
@@ -170,27 +144,10 @@ mod gpu {
     use crate::backend::gpu::TaskSpec;
     use crate::backend::gpu::{GpuBatch, GpuContext};
     use crate::error::Error;
-    use crate::fdm::cpu::{Batch, Mode};
+    use crate::fdm::cpu::Batch;
     use crate::fdm::ir::Slot;
     use crate::fdm::props::b;
     use std::sync::Arc;
-
-    /// [`super::time_frames`] on a device.
-    pub fn time_frames(ctx: Arc<GpuContext>, batch: &Batch, frames: usize) -> Result<(f64, Option<serde_json::Value>), Error> {
-        let mut gpu = GpuBatch::build(ctx, batch.model.clone(), batch.n, TaskSpec::none(), KernelOptions::flying())?;
-        gpu.upload(batch);
-        gpu.run(FRAMES_PER_DISPATCH, Mode::RUN)?;
-        gpu.wait()?;
-        let started = std::time::Instant::now();
-        let mut done = 0;
-        while done < frames {
-            let k = (frames - done).min(FRAMES_PER_DISPATCH);
-            gpu.run(k, Mode::RUN)?;
-            done += k;
-        }
-        gpu.wait()?;
-        Ok((started.elapsed().as_secs_f64(), Some(crate::backend::gpu::codegen::figures_json(&gpu.generated))))
-    }
 
     pub struct GpuSegments {
         gpu: GpuBatch,

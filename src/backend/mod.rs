@@ -12,6 +12,8 @@ pub mod adapter;
 pub mod codegen_choice;
 pub mod cpu;
 pub mod fly;
+pub mod frame_bench;
+pub mod frame_check;
 #[cfg(feature = "gpu")]
 pub mod gpu;
 pub mod history;

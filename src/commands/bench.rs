@@ -1,6 +1,7 @@
 //! `ftma bench fdm`: frames per second of the FDM on the CPU executor (in total and per
 //! core, optionally against JSBSim in the same run) or on a GPU.
 
+use crate::backend::frame_bench::FrameRun;
 use crate::backend::{self, Backend, BackendChoice};
 use crate::cli::{BenchFdmArgs, DeviceArgs};
 use crate::error::Error;
@@ -29,6 +30,23 @@ pub struct FdmBench {
     pub adapter: Option<crate::backend::AdapterDesc>,
     /// On a GPU: the kernel's generator (`codegen`) and its static figures.
     pub kernel: Option<serde_json::Value>,
+    /// Whether every lane flew its own stick and throttle offsets (`--perturb`).
+    pub perturbed: bool,
+    /// Frames per second of each timed repeat (`frames_per_second` is the best), and the
+    /// frames per instance each flew.
+    pub repeat_frames_per_second: Vec<f64>,
+    pub repeat_frames: Vec<usize>,
+    /// The read-back checks (`--verify`).
+    pub verify: Option<crate::backend::frame_check::Verified>,
+}
+
+/// How `ftma bench fdm` measures (flags of the same names).
+#[derive(Debug, Clone, Default)]
+pub struct FdmOptions {
+    pub perturb: bool,
+    pub repeats: usize,
+    pub min_wall_s: f64,
+    pub verify: bool,
 }
 
 /// Runs JSBSim's own benchmark (the oracle script) for the same aircraft and duration.
@@ -61,6 +79,7 @@ pub fn measure(
     instances: usize,
     seconds: f64,
     threads: usize,
+    o: &FdmOptions,
 ) -> Result<FdmBench, Error> {
     let model = Arc::new(crate::fdm::jsbsim::load(aircraft, root)?);
     // A GPU holds the whole state in one storage buffer: say so before allocating it.
@@ -74,49 +93,109 @@ pub fn measure(
         )));
     }
     let state = start_state(&model, &Start::trimmed(InitialCondition::new(8000.0, Speed::Mach(0.6))))?;
-    let frames = (seconds / DT as f64).round() as usize;
-    let (wall_s, kernel) =
-        crate::host::thread_pool(Some(threads))?.install(|| backend::fly::time_frames(backend, model, &state, instances, frames))?;
-    let total = (frames * instances) as f64;
+    let frames = ((seconds / DT as f64).round() as usize).max(1);
+    let mut batch = crate::fdm::start::replicate(model.clone(), &state, instances);
+    if o.perturb {
+        crate::backend::frame_check::perturb(&mut batch);
+    }
+    let samples: Vec<(usize, Vec<f32>)> = if o.verify {
+        crate::backend::frame_check::sample_lanes(instances).into_iter().map(|i| (i, batch.lane_state(i))).collect()
+    } else {
+        Vec::new()
+    };
+    let frame0 = batch.get(crate::fdm::props::b::FRAME, 0);
+    let run = FrameRun {
+        frames,
+        repeats: o.repeats.max(1),
+        min_wall_s: o.min_wall_s,
+        read_back: if o.verify { crate::backend::frame_check::READ_BACK.to_vec() } else { Vec::new() },
+    };
+    let t = crate::host::thread_pool(Some(threads))?.install(|| backend::frame_bench::time_frames(backend, batch, &run))?;
+    let rates: Vec<f64> = t.repeats.iter().map(|(w, f)| (*f * instances) as f64 / w).collect();
+    let best = t.repeats.iter().zip(&rates).max_by(|a, b| a.1.total_cmp(b.1)).map(|(r, _)| *r).unwrap_or((f64::NAN, 0));
+    let verify = o.verify.then(|| crate::backend::frame_check::verify(&model, frame0, &samples, t.frames_flown, &t.read));
     let cpu = backend.is_cpu();
+    let fps = (best.1 * instances) as f64 / best.0;
     Ok(FdmBench {
         aircraft: aircraft.to_string(),
         instances,
         threads: if cpu { threads } else { 0 },
-        frames,
-        wall_s,
-        frames_per_second: total / wall_s,
-        frames_per_second_per_core: if cpu { total / wall_s / threads as f64 } else { f64::NAN },
+        frames: best.1,
+        wall_s: best.0,
+        frames_per_second: fps,
+        frames_per_second_per_core: if cpu { fps / threads as f64 } else { f64::NAN },
         cpu: cpu_name(),
         jsbsim_frames_per_second: None,
         ratio_per_core: None,
         backend: backend.name().into(),
         adapter: backend.adapter(),
-        kernel,
+        kernel: t.kernel,
+        perturbed: o.perturb,
+        repeat_frames_per_second: rates,
+        repeat_frames: t.repeats.iter().map(|r| r.1).collect(),
+        verify,
     })
 }
 
-/// Runs `ftma bench fdm` on the backend `--backend` names (default cpu).
+/// Runs `ftma bench fdm` on the backend `--backend` names (default cpu). A failed
+/// `--verify` prints the report, then fails as the GPU backend does (exit 7).
 pub fn run(a: &BenchFdmArgs, device: &DeviceArgs) -> Result<String, Error> {
+    let (text, failed) = report(a, device)?;
+    match failed {
+        None => Ok(text),
+        Some(why) => {
+            use std::io::Write;
+            let _ = writeln!(std::io::stdout(), "{text}");
+            Err(Error::Gpu(format!("bench fdm --verify failed: {why}")))
+        }
+    }
+}
+
+fn verify_line(v: &crate::backend::frame_check::Verified) -> String {
+    let dev: Vec<String> = v.max_abs_deviation.iter().map(|(k, d)| format!("{k} {d:.2e} (≤ {})", v.tolerance[k])).collect();
+    format!(
+        "verify {}: frame counters {}/{} exact, {} lanes non-finite, {} diverged; lanes {:?} against the CPU: {}",
+        if v.pass { "PASS" } else { "FAIL" },
+        v.frame_counter_ok,
+        v.lanes,
+        v.non_finite,
+        v.diverged,
+        v.sample_lanes,
+        dev.join(", ")
+    )
+}
+
+/// The report, and why `--verify` failed (None: it passed or was not asked for).
+fn report(a: &BenchFdmArgs, device: &DeviceArgs) -> Result<(String, Option<String>), Error> {
     if a.instances == 0 {
         return Err(Error::Usage("--instances must be at least 1".into()));
     }
     let backend = backend::from_flags(device.backend, BackendChoice::Cpu, device.adapter.name.as_deref(), !a.json)?;
     let threads = a.threads.unwrap_or_else(crate::host::available_threads);
-    let mut r = measure(&backend, &a.aircraft, a.jsbsim_root.as_deref(), a.instances, a.seconds, threads)?;
+    if a.repeat == 0 {
+        return Err(Error::Usage("--repeat must be at least 1".into()));
+    }
+    if !(a.min_wall >= 0.0 && a.min_wall.is_finite()) {
+        return Err(Error::Usage(format!("--min-wall {}: give a number of seconds, at least 0", a.min_wall)));
+    }
+    let o = FdmOptions { perturb: a.perturb, repeats: a.repeat, min_wall_s: a.min_wall, verify: a.verify };
+    let mut r = measure(&backend, &a.aircraft, a.jsbsim_root.as_deref(), a.instances, a.seconds, threads, &o)?;
     if a.jsbsim && backend.is_cpu() {
         let j = jsbsim_frames_per_second(&a.aircraft, a.seconds)?;
         r.jsbsim_frames_per_second = Some(j);
         r.ratio_per_core = Some(r.frames_per_second_per_core / j);
     }
+    let failed = r.verify.as_ref().filter(|v| !v.pass).map(verify_line);
     if a.json {
-        return super::json_line(&r);
+        return Ok((super::json_line(&r)?, failed));
     }
+    let verified = r.verify.as_ref().map(|v| format!("\n{}", verify_line(v))).unwrap_or_default();
     if let Some(ad) = &r.adapter {
         let k = r.kernel.clone().unwrap_or_default();
         let f = |key: &str| k[key].as_f64().unwrap_or(f64::NAN);
-        return Ok(format!(
-            "aircraft {}  instances {}  gpu {} ({}, {}, driver {} {})\nftma frames/s {:.0}  ({} frames each, {:.3} s)\ncodegen {}: state loads + stores per frame {:.1} (slots generator {:.0}), {} private variables",
+        return Ok((
+            format!(
+            "aircraft {}  instances {}  gpu {} ({}, {}, driver {} {})\nftma frames/s {:.0}  ({} frames each, {:.3} s)\ncodegen {}: state-buffer loads + stores per frame per instance {:.1} (registers {:.1}, slots {:.0}; static)",
             r.aircraft,
             r.instances,
             ad.name,
@@ -128,9 +207,11 @@ pub fn run(a: &BenchFdmArgs, device: &DeviceArgs) -> Result<String, Error> {
             r.frames,
             r.wall_s,
             k["codegen"].as_str().unwrap_or("?"),
+            f("kernel_state_accesses_per_frame"),
             f("state_loads_per_frame") + f("state_stores_per_frame"),
-            f("slots_state_loads_per_frame") + f("slots_state_stores_per_frame"),
-            f("private_variables")
+            f("slots_state_loads_per_frame") + f("slots_state_stores_per_frame")
+        ) + &verified,
+            failed,
         ));
     }
     let mut text = format!(
@@ -140,5 +221,6 @@ pub fn run(a: &BenchFdmArgs, device: &DeviceArgs) -> Result<String, Error> {
     if let (Some(j), Some(q)) = (r.jsbsim_frames_per_second, r.ratio_per_core) {
         text.push_str(&format!("\nJSBSim frames/s {j:.0} (one core)  ftma/JSBSim per core {q:.1}x"));
     }
-    Ok(text)
+    text.push_str(&verified);
+    Ok((text, failed))
 }

@@ -11,6 +11,7 @@ mod bench_cli;
 mod completions;
 mod envelope;
 mod fcs_components;
+mod gpu_kernels;
 mod gpu_parity;
 mod gpu_train;
 mod hostile_bounds;

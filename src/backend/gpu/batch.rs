@@ -64,6 +64,8 @@ pub struct GpuBatch {
     bgl: wgpu::BindGroupLayout,
     pipelines: [Option<wgpu::ComputePipeline>; 4],
     buffers: Vec<wgpu::Buffer>,
+    /// The read-back buffer, kept and grown as reads need (a trial's history chunks reuse it).
+    staging: std::sync::Mutex<Option<wgpu::Buffer>>,
 }
 
 fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
@@ -142,6 +144,7 @@ impl GpuBatch {
             bgl,
             pipelines: [None, None, None, None],
             buffers: Vec::new(),
+            staging: std::sync::Mutex::new(None),
         };
         let words = |k: usize| -> u64 { (k.max(1) * 4) as u64 };
         let sizes: [u64; bind::COUNT] = [
@@ -314,7 +317,7 @@ impl GpuBatch {
     pub fn run(&mut self, frames: usize, mode: Mode) -> Result<(), Error> {
         let mut done = 0;
         while done < frames {
-            let k = (frames - done).min(FRAMES_PER_DISPATCH);
+            let k = (frames - done).min(super::layout::frames_per_dispatch());
             let p = self.mode_params(mode, k as u32);
             self.dispatch(Entry::Frames, &p)?;
             done += k;
@@ -340,23 +343,27 @@ impl GpuBatch {
             return Ok(Vec::new());
         }
         let bytes = (words * 4) as u64;
-        let staging = self.ctx.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("ftma readback"),
-            size: bytes,
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let mut kept = self.staging.lock().unwrap_or_else(|e| e.into_inner());
+        if kept.as_ref().is_none_or(|b| b.size() < bytes) {
+            *kept = Some(self.ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("ftma readback"),
+                size: bytes.next_multiple_of(1 << 16),
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }));
+        }
+        let staging = kept.as_ref().expect("staging was just made");
         let mut enc = self.ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("readback") });
-        enc.copy_buffer_to_buffer(&self.buffers[k as usize], (at * 4) as u64, &staging, 0, bytes);
+        enc.copy_buffer_to_buffer(&self.buffers[k as usize], (at * 4) as u64, staging, 0, bytes);
         self.ctx.queue.submit([enc.finish()]);
         let (tx, rx) = std::sync::mpsc::channel();
-        staging.map_async(wgpu::MapMode::Read, .., move |r| {
+        staging.map_async(wgpu::MapMode::Read, ..bytes, move |r| {
             let _ = tx.send(r);
         });
         self.wait()?;
         rx.recv().map_err(|e| Error::Gpu(format!("readback: {e}")))?.map_err(|e| Error::Gpu(format!("readback: {e}")))?;
         let out = {
-            let view = staging.get_mapped_range(..).map_err(|e| Error::Gpu(format!("readback: {e}")))?;
+            let view = staging.get_mapped_range(..bytes).map_err(|e| Error::Gpu(format!("readback: {e}")))?;
             bytemuck::cast_slice::<u8, u32>(&view).to_vec()
         };
         staging.unmap();

@@ -83,12 +83,13 @@ impl Params {
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
 pub struct AgentParams {
-    /// Offset of the input weights in NET (hidden × 17).
+    /// Offset of the first input weight in NET (HMAX × 17 of them, masks folded in, one
+    /// every `stride` words: weights are interleaved across agents).
     pub w1_off: u32,
-    /// Offset of the output weights (outputs × (hidden + 1)).
+    /// Offset of the first output weight (outputs × (HMAX + 1), the bias in column HMAX).
     pub w2_off: u32,
-    /// Offset of the input masks (1.0 connected).
-    pub mask_off: u32,
+    /// Words between an agent's consecutive weights (the number of agents).
+    pub stride: u32,
     pub hidden: u32,
     pub outputs: u32,
     pub output_bias: u32,
@@ -186,3 +187,13 @@ pub fn end_of_code(c: u32) -> crate::task::termination::End {
 /// simulated second. Lavapipe silently stops an invocation after 65,535 loop iterations
 /// (about 960 F-16 frames); real GPUs have no such limit but gain nothing from longer ones.
 pub const FRAMES_PER_DISPATCH: usize = 120;
+
+/// Frames per dispatch of `GpuBatch::run` (the frame benchmark): FRAMES_PER_DISPATCH, or
+/// `FTMA_GPU_FRAMES_PER_DISPATCH` (1 to 100,000) for the device check's ablation.
+pub fn frames_per_dispatch() -> usize {
+    std::env::var("FTMA_GPU_FRAMES_PER_DISPATCH")
+        .ok()
+        .and_then(|v| v.trim().parse::<usize>().ok())
+        .filter(|v| (1..=100_000).contains(v))
+        .unwrap_or(FRAMES_PER_DISPATCH)
+}

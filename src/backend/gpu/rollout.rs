@@ -15,6 +15,7 @@ use crate::backend::rollout::{Flights, Flown, NetPilot, Pilots, Rollout};
 use crate::error::Error;
 use crate::task::observation::N;
 use crate::task::World;
+use rayon::prelude::*;
 use std::sync::Arc;
 
 /// Default history budget (MiB): the device memory one chunk of history rows may use
@@ -78,30 +79,40 @@ impl GpuRollout {
     }
 }
 
-/// The weights, masks and parameters of every pilot, packed for NET and AG.
-fn pack_agents(agents: &[NetPilot]) -> (Vec<AgentParams>, Vec<f32>) {
-    let mut net = Vec::new();
-    let mut params = Vec::with_capacity(agents.len());
-    for a in agents {
-        let q = &a.net;
-        let w1_off = net.len() as u32;
-        net.extend_from_slice(&q.w1);
-        let w2_off = net.len() as u32;
-        net.extend_from_slice(&q.w2);
-        let mask_off = net.len() as u32;
-        net.extend(q.mask.iter().map(|m| if *m { 1.0f32 } else { 0.0 }));
+/// The networks of every pilot for NET, and their parameters for AG. Weight `k` of pilot `a`
+/// is at `k × A + a` (A pilots), so the lanes of a warp flying consecutive pilots read
+/// consecutive words; every network is padded with zeros to `hidden_max` hidden nodes
+/// (the output bias in column `hidden_max`), and its masks are folded in (a masked weight
+/// is 0, as `QNet::forward` holds it).
+fn pack_agents(agents: &[NetPilot], hidden_max: usize, outputs: usize) -> (Vec<AgentParams>, Vec<f32>) {
+    let n = agents.len();
+    let w1_len = hidden_max * 17;
+    let w2_cols = hidden_max + 1;
+    let mut net = vec![0.0f32; (w1_len + outputs * w2_cols) * n];
+    let mut params = Vec::with_capacity(n);
+    for (a, p) in agents.iter().enumerate() {
+        let q = &p.net;
+        for k in 0..q.hidden * 17 {
+            net[k * n + a] = if q.mask[k] { q.w1[k] } else { 0.0 };
+        }
+        for o in 0..q.outputs.min(outputs) {
+            for j in 0..=q.hidden {
+                let col = if j == q.hidden { hidden_max } else { j };
+                net[(w1_len + o * w2_cols + col) * n + a] = q.w2[o * (q.hidden + 1) + j];
+            }
+        }
         params.push(AgentParams {
-            w1_off,
-            w2_off,
-            mask_off,
+            w1_off: a as u32,
+            w2_off: (w1_len * n + a) as u32,
+            stride: n as u32,
             hidden: q.hidden as u32,
             outputs: q.outputs as u32,
             output_bias: q.output_bias as u32,
-            seed: a.seed,
-            index: a.index,
-            epsilon: a.epsilon,
-            eval_epsilon: a.eval_epsilon,
-            explore_hold: a.explore_hold as u32,
+            seed: p.seed,
+            index: p.index,
+            epsilon: p.epsilon,
+            eval_epsilon: p.eval_epsilon,
+            explore_hold: p.explore_hold as u32,
             layer_norm: q.layer_norm as u32,
         });
     }
@@ -159,8 +170,8 @@ impl GpuRollout {
         let chunk = (room / row_bytes.max(1)).clamp(1, steps_total.max(1));
         let final_base = chunk * n * stride;
         b.ensure(bind::HIST, ((final_base + finals_words) * 4) as u64)?;
-        // Agents' weights and masks: once per trial.
-        let (ag, net) = pack_agents(agents);
+        // Agents' weights (masks folded in): once per trial.
+        let (ag, net) = pack_agents(agents, b.task.hidden_max as usize, actions);
         b.ensure(bind::AG, (ag.len() * std::mem::size_of::<AgentParams>()) as u64)?;
         b.ensure(bind::NET, (net.len().max(1) * 4) as u64)?;
         b.write_words(bind::AG, 0, bytemuck::cast_slice(&ag));
@@ -197,18 +208,15 @@ impl GpuRollout {
             let t = std::time::Instant::now();
             let words = b.read_words(bind::HIST, 0, (k1 - k0) * n * stride)?;
             transfer_s += t.elapsed().as_secs_f64();
+            // Decoded lane by lane in parallel, each lane's rows in time order.
             let f = |w: u32| f32::from_bits(w);
-            let mut any = false;
-            for kk in 0..k1 - k0 {
-                for (i, st) in steps.iter_mut().enumerate() {
+            let rows = k1 - k0;
+            let valid = |kk: usize, i: usize| f(words[(kk * n + i) * stride + hl.valid() as usize]) != 0.0;
+            let any = (0..n).any(|i| valid(rows - 1, i));
+            steps.par_iter_mut().enumerate().for_each(|(i, st)| {
+                let hidden = agents[agent_of[i]].net.hidden;
+                for kk in (0..rows).filter(|&kk| valid(kk, i)) {
                     let r = &words[(kk * n + i) * stride..(kk * n + i + 1) * stride];
-                    if f(r[hl.valid() as usize]) == 0.0 {
-                        continue;
-                    }
-                    if kk + 1 == k1 - k0 {
-                        any = true;
-                    }
-                    let hidden = agents[agent_of[i]].net.hidden;
                     let mut x = [0.0f32; N];
                     let mut raw = [0.0f32; N];
                     for j in 0..N {
@@ -228,7 +236,7 @@ impl GpuRollout {
                         mach: f(r[hl.mach() as usize]),
                     });
                 }
-            }
+            });
             k0 = k1;
             if !any {
                 break;

@@ -84,9 +84,17 @@ impl KernelOptions {
     }
 }
 
-/// A module's generator and static figures as one JSON object.
+/// A module's generator and static figures as one JSON object: both generators' figures,
+/// and `kernel_state_accesses_per_frame` (loads plus stores) of the module's own generator.
 pub fn figures_json(g: &Generated) -> serde_json::Value {
     let mut v = serde_json::to_value(&g.figures).unwrap_or(serde_json::Value::Null);
+    if let (Some(o), Some(f)) = (v.as_object_mut(), &g.figures) {
+        let own = match g.codegen {
+            Codegen::Registers => f.state_loads_per_frame + f.state_stores_per_frame,
+            Codegen::Slots => (f.slots_state_loads_per_frame + f.slots_state_stores_per_frame) as f64,
+        };
+        o.insert("kernel_state_accesses_per_frame".into(), own.into());
+    }
     if let Some(o) = v.as_object_mut() {
         o.insert("codegen".into(), g.codegen.name().into());
         o.insert("ops".into(), g.ops.into());
@@ -183,7 +191,14 @@ pub fn generate(model: &Model, task: &TaskSpec, o: &KernelOptions) -> Result<Gen
         n_slots: model.n_slots() as u32,
         memory: delay_lines(model),
         keep: o.keep.clone(),
-        frames_per_dispatch: super::layout::FRAMES_PER_DISPATCH as u32,
+        constants: model
+            .slots
+            .iter()
+            .enumerate()
+            .filter(|(_, info)| info.constant)
+            .map(|(s, info)| (s as u32, literals::lit(info.init)))
+            .collect(),
+        frames_per_dispatch: super::layout::frames_per_dispatch() as u32,
     };
     let (source, figures) = match o.codegen {
         Codegen::Registers => {

@@ -8,6 +8,26 @@ use crate::error::Error;
 use crate::fdm::ir::{BinFn, IntegrationRule, Op, Slot, Table, UnFn};
 use std::fmt::Write;
 
+/// The values a table page puts in M.
+fn page_len(t: &Table) -> usize {
+    match t {
+        Table::D1 { values, .. } => values.len(),
+        Table::D2 { data, .. } => data.len(),
+        Table::D3 { .. } => 0,
+    }
+}
+
+/// Whether every page is a 1-D or 2-D table of the first page's inputs and size.
+fn same_shape(pages: &[Table]) -> bool {
+    let key = |t: &Table| match t {
+        Table::D1 { row, values } => Some((1, row.index, row.frac, 0, 0, 0, values.len())),
+        Table::D2 { row, col, cols, data } => Some((2, row.index, row.frac, col.index, col.frac, *cols, data.len())),
+        Table::D3 { .. } => None,
+    };
+    let first = key(&pages[0]);
+    first.is_some() && pages.iter().all(|p| key(p) == first)
+}
+
 impl Gen<'_> {
     /// A slot read: the literal of a constant slot, else `g(s)`.
     pub(super) fn rd(&self, s: Slot) -> String {
@@ -114,6 +134,41 @@ impl Gen<'_> {
             Op::Table { out, table } => {
                 let t = &self.m.tables[*table as usize];
                 match t {
+                    Table::D3 { page, pages } if pages.len() >= 2 && same_shape(pages) => {
+                        // Pages of one shape lie one after another in M: the page is an offset.
+                        let (off, stride) = (self.data.len() as u32, page_len(&pages[0]) as u32);
+                        for p in pages {
+                            self.table_expr(p)?;
+                        }
+                        let np = pages.len();
+                        let call = match &pages[0] {
+                            Table::D1 { row, values } => {
+                                format!(
+                                    "table3_1d({off}u, {stride}u, {np}u, {}u, {}u, {}u, {}u, {}u)",
+                                    values.len(),
+                                    row.index,
+                                    row.frac,
+                                    page.index,
+                                    page.frac
+                                )
+                            }
+                            Table::D2 { row, col, cols, data } => {
+                                let nc = (*cols).max(1);
+                                format!(
+                                    "table3_2d({off}u, {stride}u, {np}u, {}u, {nc}u, {}u, {}u, {}u, {}u, {}u, {}u)",
+                                    data.len() as u32 / nc,
+                                    row.index,
+                                    row.frac,
+                                    col.index,
+                                    col.frac,
+                                    page.index,
+                                    page.frac
+                                )
+                            }
+                            Table::D3 { .. } => unreachable!("same_shape admits 1-D and 2-D pages only"),
+                        };
+                        format!("put({out}u, {call});")
+                    }
                     Table::D3 { page, pages } => {
                         let exprs = pages.iter().map(|p| self.table_expr(p)).collect::<Result<Vec<_>, _>>()?;
                         if exprs.len() < 2 {

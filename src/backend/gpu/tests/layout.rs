@@ -108,7 +108,7 @@ fn shared_structs_match_rust_layouts() {
         &l,
         AgentParams,
         "AgentParams",
-        [w1_off, w2_off, mask_off, hidden, outputs, output_bias, seed, index, epsilon, eval_epsilon, explore_hold, layer_norm,]
+        [w1_off, w2_off, stride, hidden, outputs, output_bias, seed, index, epsilon, eval_epsilon, explore_hold, layer_norm,]
     );
     check_struct!(
         &m,

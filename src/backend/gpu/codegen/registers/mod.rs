@@ -9,7 +9,7 @@
 //!   as after the slot generator); with [`Keep::Only`] the slots any entry point reads before
 //!   writing (the state of the next dispatch) and the slots the host reads.
 //!
-//! Per-frame temporaries are never loaded or stored. Delay lines (indexed by a cursor at run
+//! Per-frame temporaries are never loaded or stored; constant slots are read as literals. Delay lines (indexed by a cursor at run
 //! time) stay in the state buffer. A slot access the rewriter cannot resolve anywhere else is
 //! an error, so no access falls back to memory unseen. [`Figures`] count what is left.
 
@@ -22,7 +22,7 @@ mod tokens;
 pub use figures::Figures;
 
 use rewrite::Rewriter;
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write;
 
 /// Which slots a dispatch stores back to the state buffer.
@@ -42,6 +42,9 @@ pub struct Options {
     /// Slots kept in the state buffer (delay lines).
     pub memory: BTreeSet<u32>,
     pub keep: Keep,
+    /// The model's constant slots (internal literals, never written) and their WGSL
+    /// literals: read as the literal, never loaded.
+    pub constants: BTreeMap<u32, String>,
     /// Frames per `frames_main` dispatch the figures assume.
     pub frames_per_dispatch: u32,
 }
@@ -53,7 +56,7 @@ pub const ENTRIES: &[&str] = &["frames_main", "ops_main", "reset_main", "rollout
 pub fn rewrite(source: &str, o: &Options) -> Result<(String, Figures), String> {
     let t = tokens::tokenize(source);
     let m = items::parse(&t)?;
-    let mut rw = Rewriter::new(&m, true, &o.memory, o.n_slots);
+    let mut rw = Rewriter::new(&m, true, &o.memory, &o.constants, o.n_slots);
     // The state buffer's own accessors, for the delay lines and dynamic sites.
     rw.generic("g")?;
     rw.generic("put")?;
@@ -109,7 +112,7 @@ pub fn rewrite(source: &str, o: &Options) -> Result<(String, Figures), String> {
     }
     out.push_str(&state_fns);
     let frame = rw.summary("run_frame").cloned().unwrap_or_default();
-    let mut count = Rewriter::new(&m, false, &o.memory, o.n_slots);
+    let mut count = Rewriter::new(&m, false, &o.memory, &o.constants, o.n_slots);
     let slots_frame = if m.function("run_frame").is_some() {
         count.generic("run_frame")?;
         count.summary("run_frame").cloned().unwrap_or_default()

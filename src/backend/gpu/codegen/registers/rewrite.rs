@@ -9,7 +9,7 @@
 use super::items::{params_text, FnItem, Item, Module};
 use super::liveness::{Summary, Walk};
 use super::tokens::{matching, skip_space, split_args, text, u32_literal, words, Kind, Token};
-use std::collections::{BTreeSet, HashMap};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 
 /// What a parameter bound at generation time stands for.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
@@ -29,6 +29,7 @@ pub struct Rewriter<'m> {
     registers: bool,
     /// Slots kept in the state buffer (delay lines).
     memory: &'m BTreeSet<u32>,
+    constants: &'m BTreeMap<u32, String>,
     n_slots: u32,
     /// Function → which parameters are slots.
     slot_params: HashMap<String, Vec<bool>>,
@@ -48,11 +49,12 @@ struct Ctx<'a> {
 }
 
 impl<'m> Rewriter<'m> {
-    pub fn new(m: &'m Module, registers: bool, memory: &'m BTreeSet<u32>, n_slots: u32) -> Self {
+    pub fn new(m: &'m Module, registers: bool, memory: &'m BTreeSet<u32>, constants: &'m BTreeMap<u32, String>, n_slots: u32) -> Self {
         let mut r = Rewriter {
             m,
             registers,
             memory,
+            constants,
             n_slots,
             slot_params: HashMap::new(),
             done: Vec::new(),
@@ -155,6 +157,7 @@ impl<'m> Rewriter<'m> {
     fn read(&mut self, w: &mut Walk, t: &[Token], r: (usize, usize), ctx: &Ctx) -> Result<String, String> {
         match self.slot_of(t, r, ctx.env) {
             Some(s) if s >= self.n_slots => Ok("0.0".into()),
+            Some(s) if self.registers && self.constants.contains_key(&s) => Ok(self.constants[&s].clone()),
             Some(s) if self.in_register(s) => {
                 w.read(s);
                 self.used.insert(s);
