@@ -20,7 +20,7 @@ struct Params {
     chunk_k0: u32,
     n_rec: u32,
     rec_every: u32,
-    rec_row0: u32,
+    hist_base: u32,
     eval: u32,
     trial: u32,
     pos_inf: f32,
@@ -78,6 +78,10 @@ struct RollState {
 @group(0) @binding(7) var<storage, read_write> HIST: array<f32>;
 // Slots recorded by `fly`.
 @group(0) @binding(8) var<storage, read> REC: array<u32>;
+// The live lanes of a rollout: LIVE[0] their count, LIVE[1 ..] their numbers (compact_main).
+@group(0) @binding(9) var<storage, read_write> LIVE: array<atomic<u32>>;
+// The workgroup counts of the compacted rollout dispatch (dispatch_workgroups_indirect).
+@group(0) @binding(10) var<storage, read_write> ARGS: array<u32>;
 
 var<private> lane: u32;
 

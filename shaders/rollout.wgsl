@@ -1,6 +1,7 @@
 // rollout.wgsl: one JSBSim frame (twin of `run_frame` in src/fdm/cpu/mod.rs), and the entry
 // points: `frames_main` (fly N frames, recording slots), `ops_main` (the FCS ops alone, for
-// parity tests), `reset_main` (every instance to its start, in X) and `rollout_main` (decisions
+// parity tests), `reset_main` (every instance to its start, in X), `compact_main` and
+// `compact_args_main` (the live instances listed and counted) and `rollout_main` (decisions
 // k0..k1 of a trial: observe, Q-network, ε-greedy, controls, 12 frames, cost, termination,
 // one history row each; twin of `fly` in src/train/trainer.rs). One invocation per instance.
 
@@ -38,7 +39,7 @@ fn frames_main(@builtin(global_invocation_id) gid: vec3<u32>) {
         run_frame(P.dt);
         let k = P.k0 + f;
         if P.n_rec > 0u && k % P.rec_every == 0u {
-            record_row(k / P.rec_every - 1u - P.rec_row0);
+            record_row(k / P.rec_every - 1u);
         }
     }
     state_store();
@@ -94,12 +95,39 @@ fn write_final(a: AgentParams) {
     }
 }
 
+// Live-lane compaction between rollout dispatches: every instance still flying appends its
+// number to LIVE (the order does not matter: an instance computes the same wherever it runs),
+// then one invocation sizes the next dispatch, so ended instances leave the warps.
 @compute @workgroup_size(WORKGROUP_SIZE)
-fn rollout_main(@builtin(global_invocation_id) gid: vec3<u32>) {
-    lane = gid.x;
-    if lane >= P.n {
+fn compact_main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if i >= P.n {
         return;
     }
+    if ROLL[i].ended == 0u {
+        let at = atomicAdd(&LIVE[0], 1u);
+        atomicStore(&LIVE[1u + at], i);
+    }
+}
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn compact_args_main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    if gid.x != 0u {
+        return;
+    }
+    let live = atomicLoad(&LIVE[0]);
+    ARGS[0] = (live + WORKGROUP_SIZE - 1u) / WORKGROUP_SIZE;
+    ARGS[1] = 1u;
+    ARGS[2] = 1u;
+}
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn rollout_main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    // Invocation k flies the k-th live instance (compact_main).
+    if gid.x >= atomicLoad(&LIVE[0]) {
+        return;
+    }
+    lane = atomicLoad(&LIVE[1u + gid.x]);
     var rs = ROLL[lane];
     let a = AG[rs.agent];
     var epsilon = a.epsilon;
@@ -111,7 +139,7 @@ fn rollout_main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let ddt = P.decision_dt;
     state_load();
     for (var k = P.k0; k < P.k1; k++) {
-        let rec = ((k - P.chunk_k0) * P.n + lane) * P.hist_stride;
+        let rec = ((k - P.chunk_k0) * P.n + lane) * P.hist_stride + P.hist_base;
         if rs.ended != 0u {
             HIST[rec + H_VALID] = 0.0;
             continue;

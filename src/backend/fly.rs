@@ -218,7 +218,7 @@ mod gpu {
                 let chunk_start = self.row0 * every;
                 let chunk_end = chunk_start + self.chunk_rows * every;
                 let seg = (done + n - k).min(FRAMES_PER_DISPATCH).min(chunk_end - k);
-                self.gpu.run_recorded(seg as u32, (k - chunk_start) as u32, every as u32, 0, self.n_slots as u32)?;
+                self.gpu.run_recorded(seg as u32, (k - chunk_start) as u32, every as u32, self.n_slots as u32)?;
                 k += seg;
                 if k == chunk_end {
                     self.flush(self.chunk_rows, emit)?;

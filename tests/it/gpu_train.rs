@@ -22,6 +22,39 @@ fn adapter() -> String {
 
 #[cfg(feature = "gpu")]
 #[test]
+fn a_double_buffered_history_gives_the_episodes_of_one_chunk() {
+    use ftma::backend::{Flights, Rollout};
+    use ftma::train::agent::pilots;
+    use ftma::train::{Agent, Setup};
+    let Some(ctx) = gpu_support::context_or_skip("a_double_buffered_history_gives_the_episodes_of_one_chunk") else { return };
+    let text = std::fs::read_to_string(common::repo().join("configs/smoke.toml")).unwrap();
+    let mut cfg = ftma::config::TrainConfig::resolve(Some(("smoke.toml", &text)), &[]).unwrap();
+    cfg.agents = 8;
+    let setup = Setup::new(cfg).unwrap();
+    let agents: Vec<Agent> = (0..8).map(|i| Agent::new(i, &setup)).collect();
+    let fly = |budget: usize| {
+        let mut r = ftma::backend::gpu::GpuRollout::new(ctx.clone());
+        r.decisions_per_dispatch = 7;
+        r.history_budget = budget;
+        let eps = r.fly(&setup.world, &pilots(&agents, false, 3), &Flights::one_each(8)).unwrap().episodes;
+        (eps, r.last_chunk_decisions)
+    };
+    let (whole, all) = fly(256 << 20);
+    let (chunked, chunk) = fly(64 << 10);
+    assert_eq!(all, setup.cfg.steps_per_trial(), "one chunk holds the trial");
+    assert!(chunk * 3 <= all, "the budget forces at least three chunks, so both halves are reused: {chunk} of {all}");
+    for (a, b) in whole.iter().zip(&chunked) {
+        assert_eq!(a.steps.len(), b.steps.len());
+        assert_eq!(a.end, b.end);
+        for (x, y) in a.steps.iter().zip(&b.steps) {
+            assert!(x.x == y.x && x.q == y.q && x.action == y.action && x.cost == y.cost && x.hidden == y.hidden, "a step differs");
+        }
+        assert_eq!(a.final_q, b.final_q);
+    }
+}
+
+#[cfg(feature = "gpu")]
+#[test]
 fn gpu_rollout_reproduces_the_cpu_episodes() {
     use ftma::backend::{cpu, Flights, Rollout};
     use ftma::train::agent::pilots;

@@ -22,7 +22,9 @@ pub mod bind {
     pub const ROLL: u32 = 6;
     pub const HIST: u32 = 7;
     pub const REC: u32 = 8;
-    pub const COUNT: usize = 9;
+    pub const LIVE: u32 = 9;
+    pub const ARGS: u32 = 10;
+    pub const COUNT: usize = 11;
 }
 
 pub use super::layout::FRAMES_PER_DISPATCH;
@@ -34,6 +36,8 @@ pub enum Entry {
     Ops,
     Reset,
     Rollout,
+    Compact,
+    CompactArgs,
 }
 
 impl Entry {
@@ -43,6 +47,8 @@ impl Entry {
             Entry::Ops => "ops_main",
             Entry::Reset => "reset_main",
             Entry::Rollout => "rollout_main",
+            Entry::Compact => "compact_main",
+            Entry::CompactArgs => "compact_args_main",
         }
     }
     fn index(self) -> usize {
@@ -62,8 +68,11 @@ pub struct GpuBatch {
     module: wgpu::ShaderModule,
     layout: wgpu::PipelineLayout,
     bgl: wgpu::BindGroupLayout,
-    pipelines: [Option<wgpu::ComputePipeline>; 4],
+    pipelines: [Option<wgpu::ComputePipeline>; 6],
     buffers: Vec<wgpu::Buffer>,
+    /// The indirect arguments of a compacted rollout dispatch, copied from ARGS (a buffer
+    /// bound as storage cannot also be the dispatch's indirect buffer).
+    indirect: wgpu::Buffer,
     /// The read-back buffer, kept and grown as reads need (a trial's history chunks reuse it).
     staging: std::sync::Mutex<Option<wgpu::Buffer>>,
 }
@@ -121,6 +130,8 @@ impl GpuBatch {
             (bind::ROLL, false),
             (bind::HIST, false),
             (bind::REC, true),
+            (bind::LIVE, false),
+            (bind::ARGS, false),
         ] {
             entries.push(storage_entry(k, ro));
         }
@@ -131,6 +142,12 @@ impl GpuBatch {
             immediate_size: 0,
         });
         let ns = model.n_slots();
+        let ctx_indirect = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("ftma indirect"),
+            size: 12,
+            usage: wgpu::BufferUsages::INDIRECT | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
         let mut batch = GpuBatch {
             params: Params::new(n as u32, ns as u32),
             ctx,
@@ -142,9 +159,10 @@ impl GpuBatch {
             module,
             layout,
             bgl,
-            pipelines: [None, None, None, None],
+            pipelines: [None, None, None, None, None, None],
             buffers: Vec::new(),
             staging: std::sync::Mutex::new(None),
+            indirect: ctx_indirect,
         };
         let words = |k: usize| -> u64 { (k.max(1) * 4) as u64 };
         let sizes: [u64; bind::COUNT] = [
@@ -157,6 +175,8 @@ impl GpuBatch {
             (std::mem::size_of::<RollState>() * n) as u64,
             4,
             4,
+            ((n + 1) * 4) as u64,
+            12,
         ];
         for (k, s) in sizes.iter().enumerate() {
             let buf = batch.make_buffer(k, *s)?;
@@ -308,6 +328,40 @@ impl GpuBatch {
         Ok(())
     }
 
+    /// Queues a rollout dispatch over the live instances only: LIVE's count cleared, the
+    /// live instances listed (`compact_main`) and counted into the indirect arguments
+    /// (`compact_args_main`), then `rollout_main` over as many invocations (no wait).
+    pub fn dispatch_live(&mut self, params: &Params) -> Result<(), Error> {
+        let compact = self.pipeline(Entry::Compact)?;
+        let args = self.pipeline(Entry::CompactArgs)?;
+        let rollout = self.pipeline(Entry::Rollout)?;
+        let bg = self.bind_group(params);
+        let mut enc = self.ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("rollout_live") });
+        enc.clear_buffer(&self.buffers[bind::LIVE as usize], 0, Some(4));
+        for (p, groups) in [(&compact, (self.n as u32).div_ceil(WORKGROUP_SIZE)), (&args, 1)] {
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("compact"), timestamp_writes: None });
+            pass.set_pipeline(p);
+            pass.set_bind_group(0, &bg, &[]);
+            pass.dispatch_workgroups(groups, 1, 1);
+        }
+        enc.copy_buffer_to_buffer(&self.buffers[bind::ARGS as usize], 0, &self.indirect, 0, 12);
+        {
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("rollout_main"), timestamp_writes: None });
+            pass.set_pipeline(&rollout);
+            pass.set_bind_group(0, &bg, &[]);
+            pass.dispatch_workgroups_indirect(&self.indirect, 0);
+        }
+        self.ctx.queue.submit([enc.finish()]);
+        Ok(())
+    }
+
+    /// Zeroes `words` words of binding `k` from word `at` (queued).
+    pub fn clear_words(&self, k: u32, at: usize, words: usize) {
+        let mut enc = self.ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("clear") });
+        enc.clear_buffer(&self.buffers[k as usize], (at * 4) as u64, Some((words * 4) as u64));
+        self.ctx.queue.submit([enc.finish()]);
+    }
+
     /// Parameters of a frame run in `mode`.
     pub fn mode_params(&self, mode: Mode, frames: u32) -> Params {
         Params { dt: mode.dt, fcs_dt: mode.fcs_dt, trimming: mode.trimming as u32, frames, n_rec: 0, ..self.params }
@@ -337,30 +391,36 @@ impl GpuBatch {
         Ok(())
     }
 
-    /// Reads `words` 32-bit words of binding `k` from word offset `at`.
-    pub fn read_words(&self, k: u32, at: usize, words: usize) -> Result<Vec<u32>, Error> {
-        if words == 0 {
-            return Ok(Vec::new());
-        }
-        let bytes = (words * 4) as u64;
-        let mut kept = self.staging.lock().unwrap_or_else(|e| e.into_inner());
-        if kept.as_ref().is_none_or(|b| b.size() < bytes) {
-            *kept = Some(self.ctx.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("ftma readback"),
-                size: bytes.next_multiple_of(1 << 16),
-                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            }));
-        }
-        let staging = kept.as_ref().expect("staging was just made");
+    /// A read-back buffer of at least `bytes` (rounded up to 64 KiB).
+    pub fn staging_buffer(&self, bytes: u64) -> wgpu::Buffer {
+        self.ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("ftma readback"),
+            size: bytes.max(4).next_multiple_of(1 << 16),
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        })
+    }
+
+    /// Queues a copy of `words` words of binding `k` from word `at` into `staging`, after
+    /// the work queued so before it; returns the submission to wait for.
+    pub fn copy_out(&self, k: u32, at: usize, words: usize, staging: &wgpu::Buffer) -> wgpu::SubmissionIndex {
         let mut enc = self.ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("readback") });
-        enc.copy_buffer_to_buffer(&self.buffers[k as usize], (at * 4) as u64, staging, 0, bytes);
-        self.ctx.queue.submit([enc.finish()]);
+        enc.copy_buffer_to_buffer(&self.buffers[k as usize], (at * 4) as u64, staging, 0, (words * 4) as u64);
+        self.ctx.queue.submit([enc.finish()])
+    }
+
+    /// The first `words` words of `staging` once submission `done` has finished (work queued
+    /// after it may still run).
+    pub fn map_read(&self, staging: &wgpu::Buffer, words: usize, done: wgpu::SubmissionIndex) -> Result<Vec<u32>, Error> {
+        let bytes = (words * 4) as u64;
         let (tx, rx) = std::sync::mpsc::channel();
         staging.map_async(wgpu::MapMode::Read, ..bytes, move |r| {
             let _ = tx.send(r);
         });
-        self.wait()?;
+        self.ctx
+            .device
+            .poll(wgpu::PollType::Wait { submission_index: Some(done), timeout: None })
+            .map_err(|e| Error::Gpu(format!("device poll: {e}")))?;
         rx.recv().map_err(|e| Error::Gpu(format!("readback: {e}")))?.map_err(|e| Error::Gpu(format!("readback: {e}")))?;
         let out = {
             let view = staging.get_mapped_range(..bytes).map_err(|e| Error::Gpu(format!("readback: {e}")))?;
@@ -368,6 +428,22 @@ impl GpuBatch {
         };
         staging.unmap();
         Ok(out)
+    }
+
+    /// Reads `words` 32-bit words of binding `k` from word offset `at`, after all queued work
+    /// (through the batch's kept read-back buffer).
+    pub fn read_words(&self, k: u32, at: usize, words: usize) -> Result<Vec<u32>, Error> {
+        if words == 0 {
+            return Ok(Vec::new());
+        }
+        let bytes = (words * 4) as u64;
+        let mut kept = self.staging.lock().unwrap_or_else(|e| e.into_inner());
+        if kept.as_ref().is_none_or(|b| b.size() < bytes) {
+            *kept = Some(self.staging_buffer(bytes));
+        }
+        let staging = kept.as_ref().expect("staging was just made");
+        let done = self.copy_out(k, at, words, staging);
+        self.map_read(staging, words, done)
     }
 
     /// The whole slot-major state.
@@ -387,9 +463,9 @@ impl GpuBatch {
     }
 
     /// Runs `frames` frames (from frame `k0` of a flight) recording `rec` slots every `every`
-    /// frames into record rows `k / every - 1 - row0`, for rows that fit `rows` (queued).
-    pub fn run_recorded(&mut self, frames: u32, k0: u32, every: u32, row0: u32, n_rec: u32) -> Result<(), Error> {
-        let p = Params { frames, k0, rec_every: every.max(1), rec_row0: row0, n_rec, ..self.params };
+    /// frames into record rows `k / every - 1` (queued).
+    pub fn run_recorded(&mut self, frames: u32, k0: u32, every: u32, n_rec: u32) -> Result<(), Error> {
+        let p = Params { frames, k0, rec_every: every.max(1), n_rec, ..self.params };
         self.dispatch(Entry::Frames, &p)
     }
 

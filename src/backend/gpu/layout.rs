@@ -40,8 +40,9 @@ pub struct Params {
     pub n_rec: u32,
     /// Record every N-th frame (fly).
     pub rec_every: u32,
-    /// First record row held in the buffer (fly).
-    pub rec_row0: u32,
+    /// Word offset in HIST of the chunk's first row (rollout: the half of the double buffer
+    /// this dispatch writes).
+    pub hist_base: u32,
     /// 1 in evaluation (ε = the evaluation ε, no held exploration).
     pub eval: u32,
     /// Trial counter of the ε-greedy draws.

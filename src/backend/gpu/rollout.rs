@@ -37,6 +37,8 @@ pub struct GpuRollout {
     starts_written: Vec<f32>,
     /// Decisions per history chunk of the last trial (for reports).
     pub last_chunk_decisions: usize,
+    /// The two read-back buffers of the double-buffered history, kept between trials.
+    staging: Vec<wgpu::Buffer>,
 }
 
 fn env_usize(name: &str, default: usize) -> usize {
@@ -52,6 +54,7 @@ impl GpuRollout {
             batch: None,
             starts_written: Vec::new(),
             last_chunk_decisions: 0,
+            staging: Vec::new(),
         }
     }
 
@@ -63,7 +66,7 @@ impl GpuRollout {
             // stores only the state the next one carries on.
             let options = KernelOptions { keep: Keep::Only(Default::default()), ..KernelOptions::default() };
             let mut b = GpuBatch::build(self.ctx.clone(), world.model.clone(), n, task, options)?;
-            b.prepare(&[Entry::Reset, Entry::Rollout])?;
+            b.prepare(&[Entry::Reset, Entry::Compact, Entry::CompactArgs, Entry::Rollout])?;
             self.batch = Some(b);
             self.starts_written.clear();
         }
@@ -158,6 +161,7 @@ impl GpuRollout {
         let budget = self.history_budget;
         let dpd = self.decisions_per_dispatch.max(1);
         let max_binding = self.ctx.limits.max_storage_buffer_binding_size as usize;
+        let mut staging = std::mem::take(&mut self.staging);
         let b = self.batch_for(world, n, hidden_max)?;
         let hl: HistLayout = b.task.hist();
         let stride = hl.stride() as usize;
@@ -167,8 +171,13 @@ impl GpuRollout {
         let row_bytes = n * stride * 4;
         let finals_words = n * fstride;
         let room = budget.min(max_binding).saturating_sub(finals_words * 4);
-        let chunk = (room / row_bytes.max(1)).clamp(1, steps_total.max(1));
-        let final_base = chunk * n * stride;
+        // A trial that fits comes back once; otherwise the history is double-buffered: the
+        // device flies chunk c + 1 into one half while chunk c is read back and decoded.
+        let whole = (room / row_bytes.max(1)).clamp(1, steps_total.max(1));
+        let halves = if whole >= steps_total { 1 } else { 2 };
+        let chunk = if halves == 1 { whole } else { (room / 2 / row_bytes.max(1)).max(1) };
+        let half_words = chunk * n * stride;
+        let final_base = halves * half_words;
         b.ensure(bind::HIST, ((final_base + finals_words) * 4) as u64)?;
         // Agents' weights (masks folded in): once per trial.
         let (ag, net) = pack_agents(agents, b.task.hidden_max as usize, actions);
@@ -195,18 +204,36 @@ impl GpuRollout {
         b.dispatch(Entry::Reset, &base)?;
         let mut steps: Vec<Vec<Step>> = (0..n).map(|_| Vec::with_capacity(steps_total)).collect();
         let mut transfer_s = 0.0;
-        let mut k0 = 0;
-        while k0 < steps_total {
-            let k1 = (k0 + chunk).min(steps_total);
+        if staging.len() < halves || staging.iter().any(|st| st.size() < (half_words * 4) as u64) {
+            staging = (0..halves).map(|_| b.staging_buffer((half_words * 4) as u64)).collect();
+        }
+        let queue = |b: &mut GpuBatch, c: usize| -> Result<(), Error> {
+            let (k0, k1) = (c * chunk, ((c + 1) * chunk).min(steps_total));
+            let hist_base = ((c % halves) * half_words) as u32;
+            // Rows of instances that ended before a dispatch are never written: cleared, they
+            // read as not valid.
+            b.clear_words(bind::HIST, hist_base as usize, (k1 - k0) * n * stride);
             let mut k = k0;
             while k < k1 {
                 let ke = (k + dpd).min(k1);
-                b.dispatch(Entry::Rollout, &Params { k0: k as u32, k1: ke as u32, chunk_k0: k0 as u32, ..base })?;
+                b.dispatch_live(&Params { k0: k as u32, k1: ke as u32, chunk_k0: k0 as u32, hist_base, ..base })?;
                 k = ke;
             }
-            b.wait()?;
+            Ok(())
+        };
+        queue(b, 0)?;
+        let mut c = 0;
+        loop {
+            let (k0, k1) = (c * chunk, ((c + 1) * chunk).min(steps_total));
+            let words_n = (k1 - k0) * n * stride;
+            let half = &staging[c % halves];
+            let done = b.copy_out(bind::HIST, (c % halves) * half_words, words_n, half);
+            let more = k1 < steps_total;
+            if more {
+                queue(b, c + 1)?;
+            }
             let t = std::time::Instant::now();
-            let words = b.read_words(bind::HIST, 0, (k1 - k0) * n * stride)?;
+            let words = b.map_read(half, words_n, done)?;
             transfer_s += t.elapsed().as_secs_f64();
             // Decoded lane by lane in parallel, each lane's rows in time order.
             let f = |w: u32| f32::from_bits(w);
@@ -237,12 +264,13 @@ impl GpuRollout {
                     });
                 }
             });
-            k0 = k1;
-            if !any {
+            if !any || !more {
                 break;
             }
+            c += 1;
         }
         self.last_chunk_decisions = chunk;
+        self.staging = staging;
         let b = self.batch.as_ref().expect("batch exists");
         let t = std::time::Instant::now();
         let roll_words = b.read_words(bind::ROLL, 0, n * std::mem::size_of::<RollState>() / 4)?;

@@ -90,7 +90,7 @@ fn shared_structs_match_rust_layouts() {
             chunk_k0,
             n_rec,
             rec_every,
-            rec_row0,
+            hist_base,
             eval,
             trial,
             pos_inf,
@@ -150,7 +150,7 @@ fn shared_constants_and_workgroup_sizes_match() {
         assert_eq!(u32_const(&m, name), v, "{name}");
     }
     let names: Vec<&str> = m.entry_points.iter().map(|e| e.name.as_str()).collect();
-    assert_eq!(names.len(), 4, "{names:?}");
+    assert_eq!(names.len(), 6, "{names:?}");
     for e in &m.entry_points {
         assert_eq!(e.workgroup_size, [WORKGROUP_SIZE, 1, 1], "{}", e.name);
     }

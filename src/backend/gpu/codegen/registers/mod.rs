@@ -50,7 +50,7 @@ pub struct Options {
 }
 
 /// The entry points' names, in rollout.wgsl.
-pub const ENTRIES: &[&str] = &["frames_main", "ops_main", "reset_main", "rollout_main"];
+pub const ENTRIES: &[&str] = &["frames_main", "ops_main", "reset_main", "compact_main", "compact_args_main", "rollout_main"];
 
 /// The slot module `source` rewritten to registers, and both generators' figures.
 pub fn rewrite(source: &str, o: &Options) -> Result<(String, Figures), String> {
