@@ -128,7 +128,7 @@ fn auxiliary() {
     }
     let cg = g3(B_CG_X, B_CG_Y, B_CG_Z);
     let rp = structural_to_body(g3(B_ARP_X, B_ARP_Y, B_ARP_Z), cg);
-    let c = dcm_n2b(quat());
+    let c = frame_dcm;
     let rp_down = c.r0.z * rp.x + c.r1.z * rp.y + c.r2.z * rp.z;
     let agl = g(B_H_AGL_FT);
     let span = g(B_BW);

@@ -49,6 +49,12 @@ fn crossv(a: vec3<f32>, b: vec3<f32>) -> vec3<f32> {
     return vec3<f32>(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
 }
 
+// The latitude's (sin, cos) and the body DCM of the frame's final position and attitude,
+// computed once by `derived` (after `propagate`, the only writer of either) and read by the
+// phases after it (auxiliary, external forces, accelerations) instead of recomputed.
+var<private> frame_sc: vec2<f32>;
+var<private> frame_dcm: Dcm;
+
 fn lat_sc() -> vec2<f32> {
     let lat = g(B_LAT0) + g(B_DLAT);
     return vec2<f32>(sin(lat), cos(lat));
@@ -129,11 +135,13 @@ fn propagate(dt: f32) {
 }
 
 fn derived() {
-    let sc = lat_sc();
+    frame_sc = lat_sc();
+    frame_dcm = dcm_n2b(quat());
+    let sc = frame_sc;
     let sin_lat = sc.x;
     let cos_lat = sc.y;
     let h = g(B_H_SL_FT);
-    let c = dcm_n2b(quat());
+    let c = frame_dcm;
     let vned = g3(B_VN, B_VE, B_VD);
     let uvw = mulv(c, vned);
     put(B_U, uvw.x);
@@ -205,11 +213,11 @@ fn accelerations() {
     put(B_PIDOT, wdot.x);
     put(B_QIDOT, wdot.y);
     put(B_RIDOT, wdot.z);
-    let sc = lat_sc();
+    let sc = frame_sc;
     let sin_lat = sc.x;
     let cos_lat = sc.y;
     let hgt = g(B_H_SL_FT);
-    let c = dcm_n2b(quat());
+    let c = frame_dcm;
     let gr = gravity_ned(sin_lat, cos_lat, hgt);
     put(B_GRAVITY, gr.mag);
     let v = g3(B_VN, B_VE, B_VD);

@@ -2,35 +2,37 @@
 // src/fdm/forces.rs. AERO_* constants (axis system, sum slots, frames) come from the prelude;
 // external forces are generated per aircraft (codegen `external`).
 
+// The sines and cosines of α and β, computed once per use site.
+struct AlphaBeta {
+    sa: f32,
+    ca: f32,
+    sb: f32,
+    cb: f32,
+}
+
+fn alpha_beta(alpha: f32, beta: f32) -> AlphaBeta {
+    return AlphaBeta(sin(alpha), cos(alpha), sin(beta), cos(beta));
+}
+
 // Frame codes: 0 body, 1 stability, 2 wind, 3 local.
-fn wind_to_body(alpha: f32, beta: f32, v: vec3<f32>) -> vec3<f32> {
-    let sa = sin(alpha);
-    let ca = cos(alpha);
-    let sb = sin(beta);
-    let cb = cos(beta);
-    return vec3<f32>(ca * cb * v.x - ca * sb * v.y - sa * v.z, sb * v.x + cb * v.y, sa * cb * v.x - sa * sb * v.y + ca * v.z);
+fn wind_to_body(t: AlphaBeta, v: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(t.ca * t.cb * v.x - t.ca * t.sb * v.y - t.sa * v.z, t.sb * v.x + t.cb * v.y, t.sa * t.cb * v.x - t.sa * t.sb * v.y + t.ca * v.z);
 }
 
-fn body_to_wind(alpha: f32, beta: f32, v: vec3<f32>) -> vec3<f32> {
-    let sa = sin(alpha);
-    let ca = cos(alpha);
-    let sb = sin(beta);
-    let cb = cos(beta);
-    return vec3<f32>(ca * cb * v.x + sb * v.y + sa * cb * v.z, -ca * sb * v.x + cb * v.y - sa * sb * v.z, -sa * v.x + ca * v.z);
+fn body_to_wind(t: AlphaBeta, v: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(t.ca * t.cb * v.x + t.sb * v.y + t.sa * t.cb * v.z, -t.ca * t.sb * v.x + t.cb * v.y - t.sa * t.sb * v.z, -t.sa * v.x + t.ca * v.z);
 }
 
-fn stability_to_body(alpha: f32, v: vec3<f32>) -> vec3<f32> {
-    let sa = sin(alpha);
-    let ca = cos(alpha);
-    return vec3<f32>(ca * v.x - sa * v.z, v.y, sa * v.x + ca * v.z);
+fn stability_to_body(t: AlphaBeta, v: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(t.ca * v.x - t.sa * v.z, v.y, t.sa * v.x + t.ca * v.z);
 }
 
-fn to_body(frame: u32, alpha: f32, beta: f32, v: vec3<f32>) -> vec3<f32> {
+fn to_body(frame: u32, t: AlphaBeta, v: vec3<f32>) -> vec3<f32> {
     if frame == 1u {
-        return stability_to_body(alpha, v);
+        return stability_to_body(t, v);
     }
     if frame == 2u {
-        return wind_to_body(alpha, beta, v);
+        return wind_to_body(t, v);
     }
     return v;
 }
@@ -53,8 +55,7 @@ fn lift_coefficient() {
 }
 
 fn aerodynamics() {
-    let alpha = g(B_ALPHA_RAD);
-    let beta = g(B_BETA_RAD);
+    let ab = alpha_beta(g(B_ALPHA_RAD), g(B_BETA_RAD));
     let raw = g3(AERO_FORCE_X, AERO_FORCE_Y, AERO_FORCE_Z);
     var native = raw;
     if AERO_AXES != 1u {
@@ -63,10 +64,10 @@ fn aerodynamics() {
     let ff = AERO_FORCE_FRAME;
     let mf = AERO_MOMENT_FRAME;
     var fb = vec3<f32>(0.0);
-    fb += to_body(ff.x, alpha, beta, vec3<f32>(native.x, 0.0, 0.0));
-    fb += to_body(ff.y, alpha, beta, vec3<f32>(0.0, native.y, 0.0));
-    fb += to_body(ff.z, alpha, beta, vec3<f32>(0.0, 0.0, native.z));
-    let fw = body_to_wind(alpha, beta, fb);
+    fb += to_body(ff.x, ab, vec3<f32>(native.x, 0.0, 0.0));
+    fb += to_body(ff.y, ab, vec3<f32>(0.0, native.y, 0.0));
+    fb += to_body(ff.z, ab, vec3<f32>(0.0, 0.0, native.z));
+    let fw = body_to_wind(ab, fb);
     put(B_FBX_AERO, fb.x);
     put(B_FBY_AERO, fb.y);
     put(B_FBZ_AERO, fb.z);
@@ -74,9 +75,9 @@ fn aerodynamics() {
     put(B_FWY_AERO, fw.y);
     put(B_FWZ_AERO, -fw.z);
     var mb = vec3<f32>(0.0);
-    mb += to_body(mf.x, alpha, beta, vec3<f32>(g(AERO_MOMENT_X), 0.0, 0.0));
-    mb += to_body(mf.y, alpha, beta, vec3<f32>(0.0, g(AERO_MOMENT_Y), 0.0));
-    mb += to_body(mf.z, alpha, beta, vec3<f32>(0.0, 0.0, g(AERO_MOMENT_Z)));
+    mb += to_body(mf.x, ab, vec3<f32>(g(AERO_MOMENT_X), 0.0, 0.0));
+    mb += to_body(mf.y, ab, vec3<f32>(0.0, g(AERO_MOMENT_Y), 0.0));
+    mb += to_body(mf.z, ab, vec3<f32>(0.0, 0.0, g(AERO_MOMENT_Z)));
     let cg = g3(B_CG_X, B_CG_Y, B_CG_Z);
     let r = structural_to_body(g3(B_ARP_X, B_ARP_Y, B_ARP_Z), cg);
     let t = crossv(r, fb);

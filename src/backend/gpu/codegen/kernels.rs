@@ -196,12 +196,12 @@ impl Gen<'_> {
         let mut s = String::from("fn external_forces() {\n    var f = vec3<f32>(0.0);\n    var mo = vec3<f32>(0.0);\n");
         if !m.external.is_empty() {
             let any = m.external.iter().map(|x| format!("g({}u) != 0.0", x.magnitude)).collect::<Vec<_>>().join(" || ");
-            let _ = writeln!(s, "    if {any} {{\n        let cg = g3(B_CG_X, B_CG_Y, B_CG_Z);\n        let c = dcm_n2b(quat());\n        let alpha = g(B_ALPHA_RAD);\n        let beta = g(B_BETA_RAD);");
+            let _ = writeln!(s, "    if {any} {{\n        let cg = g3(B_CG_X, B_CG_Y, B_CG_Z);\n        let c = frame_dcm;\n        let ab = alpha_beta(g(B_ALPHA_RAD), g(B_BETA_RAD));");
             for x in &m.external {
                 let d = x.direction;
                 let fb = match x.frame {
                     Frame::Local => "mulv(c, v)".to_string(),
-                    other => format!("to_body({}u, alpha, beta, v)", frame_code(other)),
+                    other => format!("to_body({}u, ab, v)", frame_code(other)),
                 };
                 let _ = writeln!(
                     s,
