@@ -174,7 +174,7 @@ fn rollout_main(@builtin(global_invocation_id) gid: vec3<u32>) {
         for (var i = 0u; i < N_ACTIONS; i++) {
             HIST[rec + H_Q + i] = q[i];
         }
-        for (var i = 0u; i < HMAX; i++) {
+        for (var i = 0u; i < H_HIDDEN_N; i++) {
             HIST[rec + H_HIDDEN + i] = hid[i];
         }
         HIST[rec + H_ACTION] = f32(act);

@@ -55,6 +55,37 @@ fn a_double_buffered_history_gives_the_episodes_of_one_chunk() {
 
 #[cfg(feature = "gpu")]
 #[test]
+fn rows_without_hidden_activations_give_the_same_episodes() {
+    use ftma::backend::{Flights, Rollout};
+    use ftma::train::agent::pilots;
+    use ftma::train::{Agent, Setup};
+    let Some(ctx) = gpu_support::context_or_skip("rows_without_hidden_activations_give_the_same_episodes") else { return };
+    let text = std::fs::read_to_string(common::repo().join("configs/smoke.toml")).unwrap();
+    let mut cfg = ftma::config::TrainConfig::resolve(Some(("smoke.toml", &text)), &[]).unwrap();
+    cfg.agents = 8;
+    let setup = Setup::new(cfg).unwrap();
+    let agents: Vec<Agent> = (0..8).map(|i| Agent::new(i, &setup)).collect();
+    let fly = |recompute: bool| {
+        let mut r = ftma::backend::gpu::GpuRollout::new(ctx.clone());
+        r.recompute_hidden = recompute;
+        r.fly(&setup.world, &pilots(&agents, false, 3), &Flights::one_each(8)).unwrap().episodes
+    };
+    let (rows, recomputed) = (fly(false), fly(true));
+    let mut worst = 0.0f32;
+    for (a, b) in rows.iter().zip(&recomputed) {
+        assert_eq!((a.steps.len(), a.end), (b.steps.len(), b.end));
+        for (x, y) in a.steps.iter().zip(&b.steps) {
+            assert!(x.x == y.x && x.q == y.q && x.action == y.action && x.cost == y.cost, "only the hidden activations may differ");
+            assert_eq!(x.hidden.len(), y.hidden.len());
+            worst = x.hidden.iter().zip(&y.hidden).map(|(p, q)| (p - q).abs()).fold(worst, f32::max);
+        }
+    }
+    eprintln!("hidden activations, device rows against host recomputation: max |Δ| {worst:.2e}");
+    assert!(worst <= 1e-5, "{worst}");
+}
+
+#[cfg(feature = "gpu")]
+#[test]
 fn gpu_rollout_reproduces_the_cpu_episodes() {
     use ftma::backend::{cpu, Flights, Rollout};
     use ftma::train::agent::pilots;

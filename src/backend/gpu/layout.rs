@@ -132,6 +132,8 @@ pub struct RollState {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct HistLayout {
     pub actions: u32,
+    /// Hidden activations per row (the largest hidden layer, or 0 when the host
+    /// recomputes them).
     pub hidden_max: u32,
 }
 

@@ -39,6 +39,9 @@ pub struct GpuRollout {
     pub last_chunk_decisions: usize,
     /// The two read-back buffers of the double-buffered history, kept between trials.
     staging: Vec<wgpu::Buffer>,
+    /// Rows without the hidden activations, which the host recomputes from each row's
+    /// inputs (`FTMA_GPU_HISTORY_HIDDEN=recompute`; default `rows`: they come back).
+    pub recompute_hidden: bool,
 }
 
 fn env_usize(name: &str, default: usize) -> usize {
@@ -55,11 +58,12 @@ impl GpuRollout {
             starts_written: Vec::new(),
             last_chunk_decisions: 0,
             staging: Vec::new(),
+            recompute_hidden: std::env::var("FTMA_GPU_HISTORY_HIDDEN").is_ok_and(|v| v.trim() == "recompute"),
         }
     }
 
     fn batch_for(&mut self, world: &World, n: usize, hidden_max: usize) -> Result<&mut GpuBatch, Error> {
-        let task = TaskSpec::from_world(world, hidden_max);
+        let task = TaskSpec { hidden_in_rows: !self.recompute_hidden, ..TaskSpec::from_world(world, hidden_max) };
         let fits = self.batch.as_ref().is_some_and(|b| b.n == n && b.task == task && Arc::ptr_eq(&b.model, &world.model));
         if !fits {
             // The host reads the history and the rollout states, never the slots: a dispatch
@@ -254,7 +258,11 @@ impl GpuRollout {
                         x,
                         raw,
                         q: r[HistLayout::Q as usize..HistLayout::Q as usize + actions].iter().map(|w| f(*w)).collect(),
-                        hidden: r[hl.hidden() as usize..hl.hidden() as usize + hidden].iter().map(|w| f(*w)).collect(),
+                        hidden: if hl.hidden_max == 0 {
+                            agents[agent_of[i]].net.forward(&x).hidden
+                        } else {
+                            r[hl.hidden() as usize..hl.hidden() as usize + hidden].iter().map(|w| f(*w)).collect()
+                        },
                         action: f(r[hl.action() as usize]) as usize,
                         explored: f(r[hl.explored() as usize]) != 0.0,
                         cost: f(r[hl.cost() as usize]) as f64,

@@ -102,7 +102,7 @@ pub(super) fn model_prelude(out: &mut String, model: &Model) {
 pub(super) fn task_prelude(out: &mut String, t: &TaskSpec) {
     let a = t.tableau.len();
     let h = t.hist();
-    let _ = writeln!(out, "const N_ACTIONS: u32 = {a}u;\nconst HMAX: u32 = {}u;", t.hidden_max);
+    let _ = writeln!(out, "const N_ACTIONS: u32 = {a}u;\nconst HMAX: u32 = {}u;\nconst H_HIDDEN_N: u32 = {}u;", t.hidden_max, h.hidden_max);
     let _ = writeln!(
         out,
         "const H_X: u32 = {}u;\nconst H_RAW: u32 = {}u;\nconst H_Q: u32 = {}u;\nconst H_HIDDEN: u32 = {}u;\nconst H_ACTION: u32 = {}u;\nconst H_EXPLORED: u32 = {}u;\nconst H_COST: u32 = {}u;\nconst H_SHAPING: u32 = {}u;\nconst H_H: u32 = {}u;\nconst H_MACH: u32 = {}u;\nconst H_VALID: u32 = {}u;",

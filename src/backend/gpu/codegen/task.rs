@@ -20,6 +20,9 @@ pub struct TaskSpec {
     pub tableau: Vec<Action>,
     /// Largest hidden layer of any agent.
     pub hidden_max: u32,
+    /// Whether history rows carry the hidden activations (else the host recomputes them
+    /// from the row's inputs and the agent's weights).
+    pub hidden_in_rows: bool,
     /// Envelope: alpha (deg) lo/hi, |beta| (deg), Mach lo/hi, floor and ceiling (ft).
     pub alpha_deg: [f32; 2],
     pub beta_deg: f32,
@@ -59,6 +62,7 @@ impl TaskSpec {
             obs_hi: [1.0; 16],
             tableau: vec![Action { d_lat: 0.0, d_long: 0.0, d_rp: 0.0, d_thr: 0.0 }],
             hidden_max: 1,
+            hidden_in_rows: true,
             alpha_deg: [-90.0, 90.0],
             beta_deg: 90.0,
             mach: [0.0, 10.0],
@@ -128,6 +132,6 @@ impl TaskSpec {
     }
 
     pub fn hist(&self) -> HistLayout {
-        HistLayout { actions: self.tableau.len() as u32, hidden_max: self.hidden_max }
+        HistLayout { actions: self.tableau.len() as u32, hidden_max: if self.hidden_in_rows { self.hidden_max } else { 0 } }
     }
 }
