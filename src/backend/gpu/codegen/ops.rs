@@ -8,6 +8,33 @@ use crate::error::Error;
 use crate::fdm::ir::{BinFn, IntegrationRule, Op, Slot, Table, UnFn};
 use std::fmt::Write;
 
+/// Axes of at most this many breakpoints are searched with their breakpoints as literals.
+const LITERAL_AXIS_MAX: usize = 32;
+
+/// `tables.wgsl`'s `op_locate` for one axis, its breakpoints literal and the search
+/// branchless: the interval is the count of interior breakpoints at or below v, its ends
+/// picked by `select` (the interval and fraction of the CPU's linear scan, bit for bit).
+fn located_literally(keys: &[f32], index: Slot, frac: Slot, x: &str) -> String {
+    let n = keys.len();
+    let (first, last) = (lit(keys[0]), lit(keys[n - 1]));
+    let mut s = format!(
+        "{{ let v = {x}; var i = 0u; var f = 0.0; if is_nan(v) || v <= {first} {{ i = 0u; f = 0.0; }} else if v >= {last} {{ i = {}u; f = 1.0; }} else {{ var lo = {first}; var hi = {};",
+        n - 2,
+        lit(keys[1])
+    );
+    for k in 1..n - 1 {
+        let _ = write!(
+            s,
+            " {{ let up = v >= {}; i += select(0u, 1u, up); lo = select(lo, {}, up); hi = select(hi, {}, up); }}",
+            lit(keys[k]),
+            lit(keys[k]),
+            lit(keys[k + 1])
+        );
+    }
+    let _ = write!(s, " f = (v - lo) / (hi - lo); }} put({index}u, bitcast<f32>(i)); put({frac}u, f); }}");
+    s
+}
+
 /// The values a table page puts in M.
 fn page_len(t: &Table) -> usize {
     match t {
@@ -129,7 +156,12 @@ impl Gen<'_> {
             }
             Op::Locate { index, frac, x, axis } => {
                 let (off, n) = self.axis_off[*axis as usize];
-                format!("op_locate({index}u, {frac}u, {x}u, {off}u, {n}u);")
+                let keys = &self.m.axes[*axis as usize];
+                if (2..=LITERAL_AXIS_MAX).contains(&keys.len()) {
+                    located_literally(keys, *index, *frac, &self.rd(*x))
+                } else {
+                    format!("op_locate({index}u, {frac}u, {x}u, {off}u, {n}u);")
+                }
             }
             Op::Table { out, table } => {
                 let t = &self.m.tables[*table as usize];
