@@ -4,8 +4,8 @@
 //! (`may_write`), and the state-buffer accesses left in it (static sites, every branch
 //! counted once, callees counted per call).
 //!
-//! Blocks (`if`, `else`, `switch`, loops) are walked as conditional: a write inside one is a
-//! may-write only. After a `return`, `continue` or `break` inside a block, later writes of
+//! Blocks of `if`, `else`, `switch` and loops are walked as conditional: a write inside one
+//! is a may-write only; a bare block (`{ … }` as a statement) is not. After a `return`, `continue` or `break` inside a block, later writes of
 //! the enclosing blocks are may-writes too. Both are conservative: a slot wrongly taken for
 //! carried state costs a load and a store, never a wrong value.
 
@@ -27,22 +27,28 @@ pub struct Summary {
 /// The walk of one function body: one frame per open block.
 #[derive(Debug, Default)]
 pub struct Walk {
-    frames: Vec<(BTreeSet<u32>, bool)>,
+    /// Per open block: its sure writes, whether an exit made later writes unsure, and
+    /// whether it is bare (its sure writes are its parent's).
+    frames: Vec<(BTreeSet<u32>, bool, bool)>,
     pub summary: Summary,
 }
 
 impl Walk {
     pub fn new() -> Self {
-        Walk { frames: vec![(BTreeSet::new(), false)], summary: Summary::default() }
+        Walk { frames: vec![(BTreeSet::new(), false, false)], summary: Summary::default() }
     }
 
-    pub fn open(&mut self) {
-        self.frames.push((BTreeSet::new(), false));
+    /// Opens a block: conditional (`if`, `else`, `switch`, a loop) or bare.
+    pub fn open(&mut self, bare: bool) {
+        self.frames.push((BTreeSet::new(), false, bare));
     }
 
     pub fn close(&mut self) {
         if self.frames.len() > 1 {
-            self.frames.pop();
+            let (sure, _, bare) = self.frames.pop().expect("a frame");
+            if bare {
+                self.frames.last_mut().expect("a frame").0.extend(sure);
+            }
         }
     }
 
@@ -107,18 +113,22 @@ mod tests {
         w.write(1);
         w.read(1);
         w.read(2);
-        w.open();
+        w.open(true);
+        w.write(5);
+        w.close();
+        w.read(5);
+        w.open(false);
         w.write(3);
         w.close();
         w.read(3);
-        w.open();
+        w.open(false);
         w.exit();
         w.close();
         w.write(4);
         w.read(4);
         let s = w.finish();
         assert_eq!(s.read_first.iter().copied().collect::<Vec<_>>(), vec![2, 3, 4]);
-        assert_eq!(s.must_write.iter().copied().collect::<Vec<_>>(), vec![1]);
-        assert_eq!(s.may_write.iter().copied().collect::<Vec<_>>(), vec![1, 3, 4]);
+        assert_eq!(s.must_write.iter().copied().collect::<Vec<_>>(), vec![1, 5]);
+        assert_eq!(s.may_write.iter().copied().collect::<Vec<_>>(), vec![1, 3, 4, 5]);
     }
 }

@@ -263,8 +263,20 @@ impl<'m> Rewriter<'m> {
     fn walk(&mut self, w: &mut Walk, t: &[Token], lo: usize, hi: usize, ctx: &Ctx) -> Result<String, String> {
         let mut out = String::new();
         let mut i = lo;
+        // The last meaningful token: a `{` after `;`, `{`, `}` or nothing opens a bare block.
+        let mut prev: Option<&str> = None;
         while i < hi {
             let tok = &t[i];
+            if tok.kind != Kind::Space {
+                let bare = matches!(prev, None | Some(";") | Some("{") | Some("}"));
+                prev = Some(tok.text.as_str());
+                if tok.is("{") {
+                    w.open(bare);
+                    out.push('{');
+                    i += 1;
+                    continue;
+                }
+            }
             match tok.kind {
                 Kind::Ident => {
                     let open = skip_space(t, i + 1);
@@ -280,7 +292,6 @@ impl<'m> Rewriter<'m> {
                         w.exit();
                     }
                 }
-                Kind::Punct if tok.text == "{" => w.open(),
                 Kind::Punct if tok.text == "}" => w.close(),
                 _ => {}
             }
