@@ -11,6 +11,7 @@ pub(crate) mod builtins;
 pub(crate) mod codegen;
 pub mod context;
 pub(crate) mod layout;
+mod readback;
 pub mod rollout;
 #[cfg(test)]
 mod tests;
