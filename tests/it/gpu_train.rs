@@ -20,18 +20,24 @@ fn adapter() -> String {
     std::env::var("FTMA_TEST_ADAPTER").unwrap_or_else(|_| "llvmpipe".into())
 }
 
+/// The set-up of configs/smoke.toml for 8 agents, and the agents.
+#[cfg(feature = "gpu")]
+fn smoke_population() -> (ftma::train::Setup, Vec<ftma::train::Agent>) {
+    let text = std::fs::read_to_string(common::repo().join("configs/smoke.toml")).unwrap();
+    let mut cfg = ftma::config::TrainConfig::resolve(Some(("smoke.toml", &text)), &[]).unwrap();
+    cfg.agents = 8;
+    let setup = ftma::train::Setup::new(cfg).unwrap();
+    let agents = (0..8).map(|i| ftma::train::Agent::new(i, &setup)).collect();
+    (setup, agents)
+}
+
 #[cfg(feature = "gpu")]
 #[test]
 fn a_double_buffered_history_gives_the_episodes_of_one_chunk() {
     use ftma::backend::{Flights, Rollout};
     use ftma::train::agent::pilots;
-    use ftma::train::{Agent, Setup};
     let Some(ctx) = gpu_support::context_or_skip("a_double_buffered_history_gives_the_episodes_of_one_chunk") else { return };
-    let text = std::fs::read_to_string(common::repo().join("configs/smoke.toml")).unwrap();
-    let mut cfg = ftma::config::TrainConfig::resolve(Some(("smoke.toml", &text)), &[]).unwrap();
-    cfg.agents = 8;
-    let setup = Setup::new(cfg).unwrap();
-    let agents: Vec<Agent> = (0..8).map(|i| Agent::new(i, &setup)).collect();
+    let (setup, agents) = smoke_population();
     let fly = |budget: usize| {
         let mut r = ftma::backend::gpu::GpuRollout::new(ctx.clone());
         r.decisions_per_dispatch = 7;
@@ -58,13 +64,8 @@ fn a_double_buffered_history_gives_the_episodes_of_one_chunk() {
 fn rows_without_hidden_activations_give_the_same_episodes() {
     use ftma::backend::{Flights, Rollout};
     use ftma::train::agent::pilots;
-    use ftma::train::{Agent, Setup};
     let Some(ctx) = gpu_support::context_or_skip("rows_without_hidden_activations_give_the_same_episodes") else { return };
-    let text = std::fs::read_to_string(common::repo().join("configs/smoke.toml")).unwrap();
-    let mut cfg = ftma::config::TrainConfig::resolve(Some(("smoke.toml", &text)), &[]).unwrap();
-    cfg.agents = 8;
-    let setup = Setup::new(cfg).unwrap();
-    let agents: Vec<Agent> = (0..8).map(|i| Agent::new(i, &setup)).collect();
+    let (setup, agents) = smoke_population();
     let fly = |recompute: bool| {
         let mut r = ftma::backend::gpu::GpuRollout::new(ctx.clone());
         r.recompute_hidden = recompute;
