@@ -98,15 +98,29 @@ fn write_final(a: AgentParams) {
 // Live-lane compaction between rollout dispatches: every instance still flying appends its
 // number to LIVE (the order does not matter: an instance computes the same wherever it runs),
 // then one invocation sizes the next dispatch, so ended instances leave the warps.
+// A workgroup counts its live instances first and takes one block of LIVE with a single
+// global atomic (workgroup memory starts at zero in every dispatch).
+var<workgroup> wg_live: atomic<u32>;
+var<workgroup> wg_base: u32;
+
 @compute @workgroup_size(WORKGROUP_SIZE)
-fn compact_main(@builtin(global_invocation_id) gid: vec3<u32>) {
+fn compact_main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_invocation_index) li: u32) {
     let i = gid.x;
-    if i >= P.n {
-        return;
+    var live = false;
+    if i < P.n {
+        live = ROLL[i].ended == 0u;
     }
-    if ROLL[i].ended == 0u {
-        let at = atomicAdd(&LIVE[0], 1u);
-        atomicStore(&LIVE[1u + at], i);
+    var at = 0u;
+    if live {
+        at = atomicAdd(&wg_live, 1u);
+    }
+    workgroupBarrier();
+    if li == 0u {
+        wg_base = atomicAdd(&LIVE[0], atomicLoad(&wg_live));
+    }
+    workgroupBarrier();
+    if live {
+        atomicStore(&LIVE[1u + wg_base + at], i);
     }
 }
 

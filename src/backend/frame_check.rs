@@ -71,11 +71,12 @@ pub fn sample_lanes(n: usize) -> Vec<usize> {
 pub fn verify(model: &Arc<Model>, frame0: f32, samples: &[(usize, Vec<f32>)], frames: usize, read: &[Vec<f32>]) -> Verified {
     let n = read.first().map_or(0, |r| r.len());
     let row = |s: Slot| READ_BACK.iter().position(|x| *x == s).map(|k| &read[k]).expect("a slot read back");
+    let (frame, div) = (row(b::FRAME), row(b::DIVERGED));
     // The f32 frame counter counts exactly below 2^24 frames.
     let exact = (frame0 as f64 + frames as f64) < 16_777_216.0;
-    let frame_counter_ok = (0..n).filter(|&i| !exact || (row(b::FRAME)[i] - frame0) as f64 == frames as f64).count();
+    let frame_counter_ok = (0..n).filter(|&i| !exact || (frame[i] - frame0) as f64 == frames as f64).count();
     let non_finite = (0..n).filter(|&i| read.iter().any(|r| !r[i].is_finite())).count();
-    let diverged = (0..n).filter(|&i| row(b::DIVERGED)[i] != 0.0).count();
+    let diverged = (0..n).filter(|&i| div[i] != 0.0).count();
     let mut max_abs_deviation = BTreeMap::new();
     let mut pass = n > 0 && frame_counter_ok == n && non_finite == 0;
     for (i, state) in samples {

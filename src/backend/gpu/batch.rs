@@ -257,9 +257,13 @@ impl GpuBatch {
     pub fn upload(&self, cpu: &Batch) {
         let ns = self.model.n_slots();
         let mut x = vec![0.0f32; self.n * ns];
-        for i in 0..self.n.min(cpu.n) {
-            for (s, v) in cpu.lane_state(i).into_iter().enumerate() {
-                x[s * self.n + i] = v;
+        // Both are slot-major: each chunk's row of a slot is one copy (a million F-16
+        // instances are 893 copies per chunk, not a strided write per value).
+        for (c, chunk) in cpu.chunks.iter().enumerate() {
+            let first = c * cpu.w;
+            let lanes = chunk.lanes.min(self.n.saturating_sub(first));
+            for s in 0..ns {
+                x[s * self.n + first..s * self.n + first + lanes].copy_from_slice(&chunk.x[s * cpu.w..s * cpu.w + lanes]);
             }
         }
         self.write_state(&x);
