@@ -226,7 +226,7 @@ def climb(sim: str, exe: list[str], aircraft: str, ic: list[str], d: str) -> dic
     ctl = os.path.join(d, f"{tag}-climb-controls.csv")
     out = os.path.join(d, f"{tag}-climb-{sim}.csv")
     with open(ctl, "w") as f:
-        f.write("t,fcs/elevator-cmd-norm,fcs/throttle-cmd-norm\n")
+        f.write("t,fcs/elevator-cmd-norm,fcs/throttle-cmd-norm[*]\n")
         for row in CLIMB[tag]:
             f.write(",".join(repr(x) for x in row) + "\n")
     run([*exe, "fly", "--aircraft", aircraft, *ic, "--duration", "120", "--controls", ctl,

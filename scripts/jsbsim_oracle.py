@@ -53,8 +53,9 @@ DEFAULT_RECORD = [
     "fcs/elevator-pos-rad",
 ]
 
-# Column name that is broadcast to fcs/throttle-cmd-norm[i] of every engine.
-THROTTLE_ALL = "fcs/throttle-cmd-norm"
+# A column `name[*]` writes name, name[1], ... (every index JSBSim defines, up to the first
+# missing one): ftma's spelling for "every engine". A bare name is index 0, as in JSBSim.
+EVERY_INDEX = "[*]"
 
 # A plain decimal number (what both Python and Rust parse identically);
 # rejects nan/inf/underscores/hex.
@@ -485,13 +486,12 @@ def load_controls(path: str | None, fdm, jsbsim) -> Controls:
     if header is None:
         raise OracleError(f"controls file {path}: empty (no header)", EXIT_USAGE)
     targets = []
-    ne = n_engines(fdm)
     pm = fdm.get_property_manager()
     for col in header[1:]:
-        if col == THROTTLE_ALL and ne > 0:
-            props = [f"fcs/throttle-cmd-norm[{i}]" for i in range(ne)]
-        else:
-            props = [col]
+        props = every_index(pm, col) if EVERY_INDEX in col else [col]
+        if not props:
+            raise OracleError(f"controls file {path}: column {col!r}: no property "
+                              f"{col.replace(EVERY_INDEX, '')!r}", EXIT_USAGE)
         for p in props:
             if not pm.hasNode(p):
                 raise OracleError(f"controls file {path}: column {col!r}: unknown property {p!r}",
@@ -502,6 +502,19 @@ def load_controls(path: str | None, fdm, jsbsim) -> Controls:
                                   "read-only", EXIT_USAGE)
         targets.append(props)
     return Controls(header[1:], targets, times, rows)
+
+
+def every_index(pm, col: str) -> list[str]:
+    """The properties a `name[*]` column writes: index 0 (the bare name), 1, ... while defined."""
+    head, tail = col.split(EVERY_INDEX, 1)
+    out = []
+    i = 0
+    while True:
+        p = f"{head}{tail}" if i == 0 else f"{head}[{i}]{tail}"
+        if not pm.hasNode(p):
+            return out
+        out.append(p)
+        i += 1
 
 
 def check_readable(fdm, jsbsim, names, what):
@@ -925,7 +938,8 @@ def build_parser() -> argparse.ArgumentParser:
     ctl_help = ("controls CSV: header 't,<property>,...'; a row's values hold from its t on "
                 "(applied before each frame whose start time >= t); nothing is applied before "
                 "the first row's t, and properties without a column keep their trimmed values. "
-                "Column 'fcs/throttle-cmd-norm' sets every engine's throttle.")
+                "A bare name is index 0, as in JSBSim (fcs/throttle-cmd-norm is engine 0's "
+                "throttle); 'fcs/throttle-cmd-norm[*]' sets every engine's.")
 
     p = sub.add_parser("fly", help="fly a controls schedule and record properties to CSV")
     add_common(p)

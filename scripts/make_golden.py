@@ -3,7 +3,8 @@
 
 For each aircraft: the full trim at 8,000 ft / Mach 0.6 (trim.json), the controls of the
 standard check (controls.csv: elevator doublet -0.05/+0.05 at 5-7 s, throttle +0.1 at 15 s),
-the 30 s flight recorded every 12th frame (fly.csv), and four consecutive full-state frames
+the 30 s flight recorded every 12th frame (a bare `fcs/throttle-cmd-norm` is engine 0's
+throttle, as in JSBSim, so a multi-engine aircraft flies with throttles that differ) (fly.csv), and four consecutive full-state frames
 around t = 6 s (frames.json) for the one-frame test.
 
     python scripts/make_golden.py [--aircraft f16,A4,...]
@@ -28,6 +29,12 @@ OWN = [
     ("f106-8000", "configs/aircraft/f106/f106.xml", "8000", "0.6"),
     ("f106-10000", "configs/aircraft/f106/f106.xml", "10000", "0.65"),
 ]
+# Cases with their own controls: (golden dir, aircraft, ft, Mach, rows (t, elevator, throttle of
+# engine 0)). global5000-asym: engine 0 to 0.95 from the trim, elevator -0.03 at 15 s (the
+# case where reading the bare throttle as every engine's parts from JSBSim by 30 ft).
+OWN_CONTROLS = [
+    ("global5000-asym", "global5000", "8000", "0.6", [(0, 0, 0.95), (15, -0.03, 0.95)]),
+]
 RECORD = [
     "position/h-sl-ft", "velocities/mach", "velocities/vt-fps", "aero/alpha-deg", "aero/beta-deg",
     "attitude/theta-deg", "attitude/phi-deg", "attitude/psi-deg", "velocities/p-rad_sec",
@@ -35,6 +42,28 @@ RECORD = [
     "inertia/weight-lbs", "fcs/elevator-pos-rad",
 ]
 DT = 1.0 / 120.0
+
+
+def portable(path: str) -> str:
+    """An aircraft file's path without this machine in it: under the JSBSim root as
+    `$JSBSIM_ROOT/...`, under the repository relative to it."""
+    path = os.path.abspath(path)
+    repo = os.path.abspath(os.path.join(HERE, ".."))
+    marker = os.sep + os.path.join("jsbsim", "aircraft") + os.sep
+    if marker in path:
+        return "$JSBSIM_ROOT/aircraft/" + path.split(marker, 1)[1].replace(os.sep, "/")
+    if path.startswith(repo + os.sep):
+        return os.path.relpath(path, repo).replace(os.sep, "/")
+    return os.path.basename(path)
+
+
+def scrub(value):
+    """`value` with every `aircraft_xml` made portable (trim.json, frames.json)."""
+    if isinstance(value, dict):
+        return {k: portable(v) if k == "aircraft_xml" and isinstance(v, str) else scrub(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [scrub(v) for v in value]
+    return value
 
 
 def run(cmd: list[str]) -> str:
@@ -46,30 +75,33 @@ def run(cmd: list[str]) -> str:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--aircraft", default=",".join(AIRCRAFT + [o[0] for o in OWN]))
+    ap.add_argument("--aircraft", default=",".join(AIRCRAFT + [o[0] for o in OWN] + [o[0] for o in OWN_CONTROLS]))
     a = ap.parse_args()
     py = sys.executable
     cases = {ac: (ac, "8000", "0.6") for ac in AIRCRAFT}
     cases.update({o[0]: (os.path.join(HERE, "..", o[1]), o[2], o[3]) for o in OWN})
+    cases.update({o[0]: (o[1], o[2], o[3]) for o in OWN_CONTROLS})
+    rows_of = {o[0]: o[4] for o in OWN_CONTROLS}
     for ac in a.aircraft.split(","):
         aircraft, alt, mach = cases[ac]
         d = os.path.join(OUT, ac)
         os.makedirs(d, exist_ok=True)
         ic = ["--aircraft", aircraft, "--altitude-ft", alt, "--mach", mach]
-        trim = json.loads(run([py, ORACLE, "trim", *ic, "--json"]))
+        trim = scrub(json.loads(run([py, ORACLE, "trim", *ic, "--json"])))
         with open(os.path.join(d, "trim.json"), "w") as f:
             json.dump(trim, f, indent=1, sort_keys=True)
         thr = trim["throttle_cmd"][0]
         ctl = os.path.join(d, "controls.csv")
         with open(ctl, "w") as f:
             f.write("t,fcs/elevator-cmd-norm,fcs/throttle-cmd-norm\n")
-            for t, e, th in [(0, 0, thr), (5, -0.05, thr), (6, 0.05, thr), (7, 0, thr), (15, 0, min(thr + 0.1, 1.0))]:
+            standard = [(0, 0, thr), (5, -0.05, thr), (6, 0.05, thr), (7, 0, thr), (15, 0, min(thr + 0.1, 1.0))]
+            for t, e, th in rows_of.get(ac, standard):
                 f.write(f"{t},{e},{th!r}\n")
         run([py, ORACLE, "fly", *ic, "--duration", "30", "--controls", ctl, "--record", ",".join(RECORD), "--every", "12", "--out", os.path.join(d, "fly.csv")])
         frames = os.path.join(d, "frames.json")
         run([py, ORACLE, "frames", *ic, "--controls", ctl, "--t0", repr(6.25 - 2 * DT), "--count", "3", "--out", frames])
         with open(frames) as f:
-            data = json.load(f)
+            data = scrub(json.load(f))
         with open(frames, "w") as f:
             json.dump(data, f, separators=(",", ":"))
         print(ac, "ok", file=sys.stderr)

@@ -478,7 +478,9 @@ pub struct FlyArgs {
     /// Flight duration (s).
     #[arg(long)]
     pub duration: f64,
-    /// Controls CSV: header `t,<property>,...`; each row holds from its t on.
+    /// Controls CSV: header `t,<property>,...`; each row holds from its t on. Names mean what
+    /// they mean in JSBSim: `fcs/throttle-cmd-norm` is engine 0's throttle,
+    /// `fcs/throttle-cmd-norm[1]` engine 1's; `fcs/throttle-cmd-norm[*]` sets every engine's.
     #[arg(long)]
     pub controls: Option<PathBuf>,
     /// Properties to record (comma-separated JSBSim names).

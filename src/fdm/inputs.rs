@@ -8,12 +8,34 @@ use crate::fdm::ir::{Model, Slot};
 use crate::fdm::props::{self, Access};
 use std::path::Path;
 
-/// The slots written when a user sets `name`. `fcs/throttle-cmd-norm` reaches every
-/// engine's throttle (as JSBSim's trim does); `fcs/throttle-cmd-norm[i]` just one.
+/// The spelling that reaches a property of every engine: `fcs/throttle-cmd-norm[*]` writes
+/// `fcs/throttle-cmd-norm`, `fcs/throttle-cmd-norm[1]`, … (ftma's convenience; JSBSim has
+/// no such name).
+pub const EVERY_INDEX: &str = "[*]";
+
+/// The slots written when a user sets `name`, with JSBSim's meaning: a bare name is index 0
+/// (`fcs/throttle-cmd-norm` is engine 0's throttle alone), `name[i]` is index i, and
+/// `name[*]` ([`EVERY_INDEX`]) is every index the aircraft has, 0, 1, … up to the first
+/// missing one.
 pub fn writable_slots(model: &Model, name: &str) -> Result<Vec<Slot>, Error> {
     let c = props::canonical(name);
-    if c == "fcs/throttle-cmd-norm" && !model.engines.is_empty() {
-        return Ok(model.engines.iter().map(|e| e.slots.throttle_cmd).collect());
+    if let Some(at) = c.find(EVERY_INDEX) {
+        let (head, tail) = (&c[..at], &c[at + EVERY_INDEX.len()..]);
+        if tail.contains(EVERY_INDEX) {
+            return Err(Error::UnknownProperty(format!("{name}: only one `[*]` may appear in a property name")));
+        }
+        let mut out = Vec::new();
+        for i in 0.. {
+            let indexed = if i == 0 { format!("{head}{tail}") } else { format!("{head}[{i}]{tail}") };
+            if model.slot(&indexed).is_none() {
+                break;
+            }
+            out.extend(writable_slots(model, &indexed)?);
+        }
+        if out.is_empty() {
+            return Err(Error::UnknownProperty(format!("{name} (not a property of this aircraft: no {head}{tail})")));
+        }
+        return Ok(out);
     }
     let Some(s) = model.slot(&c) else {
         return Err(Error::UnknownProperty(format!("{name} (not a property of this aircraft)")));

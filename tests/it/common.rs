@@ -8,7 +8,8 @@ use std::path::{Path, PathBuf};
 pub const AIRCRAFT: &[&str] = &["f16", "A4", "F4N", "T38", "737", "global5000"];
 
 /// Every JSBSim comparison case: (golden directory, aircraft name or path, altitude ft, Mach).
-/// The project's own aircraft are compared at the task's start and goal conditions.
+/// The project's own aircraft are compared at the task's start and goal conditions. A golden
+/// controls file's bare `fcs/throttle-cmd-norm` is engine 0's throttle alone, as in JSBSim.
 pub const CASES: &[(&str, &str, f32, f32)] = &[
     ("f16", "f16", 8000.0, 0.6),
     ("A4", "A4", 8000.0, 0.6),
@@ -16,6 +17,8 @@ pub const CASES: &[(&str, &str, f32, f32)] = &[
     ("T38", "T38", 8000.0, 0.6),
     ("737", "737", 8000.0, 0.6),
     ("global5000", "global5000", 8000.0, 0.6),
+    // Engine 0's throttle (the bare name, as in JSBSim) to 0.95, engine 1's kept at trim.
+    ("global5000-asym", "global5000", 8000.0, 0.6),
     ("x31a-8000", "configs/aircraft/x31a/x31a.xml", 8000.0, 0.6),
     ("x31a-10000", "configs/aircraft/x31a/x31a.xml", 10000.0, 0.65),
     ("f106-8000", "configs/aircraft/f106/f106.xml", 8000.0, 0.6),

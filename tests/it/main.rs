@@ -22,6 +22,7 @@ mod jsbsim_match;
 mod layers;
 mod plot;
 mod pqn;
+mod property_meaning;
 mod proptest_parsers;
 mod sweep;
 mod task_rules;
