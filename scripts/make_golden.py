@@ -29,6 +29,11 @@ OWN = [
     ("f106-8000", "configs/aircraft/f106/f106.xml", "8000", "0.6"),
     ("f106-10000", "configs/aircraft/f106/f106.xml", "10000", "0.65"),
 ]
+# JSBSim aircraft at a condition of their own (golden dir, aircraft, ft, Mach), the standard
+# controls: c172p level at the altitude and 90 kt calibrated of its reset01.xml (Mach 0.141).
+AT = [
+    ("c172p-2000", "c172p", "2000", "0.141"),
+]
 # Cases with their own controls: (golden dir, aircraft, ft, Mach, rows (t, elevator, throttle of
 # engine 0)). global5000-asym: engine 0 to 0.95 from the trim, elevator -0.03 at 15 s (the
 # case where reading the bare throttle as every engine's parts from JSBSim by 30 ft).
@@ -75,12 +80,12 @@ def run(cmd: list[str]) -> str:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--aircraft", default=",".join(AIRCRAFT + [o[0] for o in OWN] + [o[0] for o in OWN_CONTROLS]))
+    ap.add_argument("--aircraft", default=",".join(AIRCRAFT + [o[0] for o in OWN] + [o[0] for o in AT] + [o[0] for o in OWN_CONTROLS]))
     a = ap.parse_args()
     py = sys.executable
     cases = {ac: (ac, "8000", "0.6") for ac in AIRCRAFT}
     cases.update({o[0]: (os.path.join(HERE, "..", o[1]), o[2], o[3]) for o in OWN})
-    cases.update({o[0]: (o[1], o[2], o[3]) for o in OWN_CONTROLS})
+    cases.update({o[0]: (o[1], o[2], o[3]) for o in AT + OWN_CONTROLS})
     rows_of = {o[0]: o[4] for o in OWN_CONTROLS}
     for ac in a.aircraft.split(","):
         aircraft, alt, mach = cases[ac]

@@ -6,6 +6,7 @@ use crate::fdm::aux::{mach_from_impact_pressure, pitot_total_pressure};
 use crate::fdm::cpu::{Batch, Mode};
 use crate::fdm::earth;
 use crate::fdm::eom::{dcm_n2b, quat_from_euler, to_quat};
+use crate::fdm::ir::EngineKind;
 use crate::fdm::props::b;
 use glam::Vec3;
 
@@ -122,14 +123,23 @@ pub fn set_attitude_velocity(batch: &mut Batch, inst: usize, ic: &InitialConditi
 }
 
 /// Starts every engine of every instance (`propulsion/set-running = -1`): JSBSim's
-/// InitRunning puts a turbine in its run phase at full rpm.
+/// InitRunning puts a turbine in its run phase at full rpm, and a piston engine running with
+/// both magnetos, full throttle and its propeller at its steady state.
 pub fn set_running(batch: &mut Batch) {
     let m = batch.model.clone();
     for e in &m.engines {
-        batch.set_all(e.slots.running, 1.0);
-        batch.set_all(e.slots.n1, e.turbine.max_n1);
-        batch.set_all(e.slots.n2, e.turbine.max_n2);
-        batch.set_all(e.slots.spooled, 1.0);
+        match &e.kind {
+            EngineKind::Turbine(t) => {
+                batch.set_all(e.slots.running, 1.0);
+                batch.set_all(e.slots.n1, t.max_n1);
+                batch.set_all(e.slots.n2, t.max_n2);
+                batch.set_all(e.slots.spooled, 1.0);
+            }
+            EngineKind::Piston(p) => {
+                let pr = e.thruster.propeller.as_ref().expect("the loader gives a piston engine a propeller");
+                batch.for_each_lane(|l| crate::fdm::prop_drive::init_running(l, e, p, pr));
+            }
+        }
     }
 }
 

@@ -1,34 +1,72 @@
-//! FGPropulsion: each engine's thrust through its (direct) thruster into body forces and
-//! moments about the CG, then fuel drawn from the feed tanks of the highest priority that
-//! still hold usable fuel.
+//! FGPropulsion: each engine's thrust through its thruster (direct, or a propeller driven by
+//! a piston engine) into body forces and moments about the CG, then fuel drawn from the feed
+//! tanks of the highest priority that still hold usable fuel. In a trim evaluation a piston
+//! engine and its propeller are first marched to their steady state (GetSteadyState).
 
-use crate::fdm::ir::Model;
+use crate::fdm::ir::{EngineKind, Model};
 use crate::fdm::lane::Lane;
 use crate::fdm::mass::structural_to_body;
+use crate::fdm::prop_drive;
 use crate::fdm::props::b;
 use crate::fdm::turbine::turbine;
 use glam::Vec3;
 
-/// Runs Propulsion (after its functions) for one lane.
-pub fn propulsion(l: &mut Lane, m: &Model, dt: f32, trim: bool) {
+/// Runs Propulsion (after its functions) for one lane; `steady` (a trim evaluation) marches
+/// piston engines to their steady state first.
+pub fn propulsion(l: &mut Lane, m: &Model, dt: f32, trim: bool, steady: bool) {
     let cg = l.v3([b::CG_X, b::CG_Y, b::CG_Z]);
     let mut f = Vec3::ZERO;
     let mut mo = Vec3::ZERO;
     for e in &m.engines {
-        let thrust = turbine(l, e, dt, trim) * l.g(e.slots.reverser_angle).cos();
-        let (sp, cp) = l.g(e.slots.pitch_angle).sin_cos();
-        let (sy, cy) = l.g(e.slots.yaw_angle).sin_cos();
-        let fe = Vec3::new(thrust * cp * cy, thrust * cp * sy, -thrust * sp);
         let loc = e.thruster.location;
-        let r = structural_to_body(Vec3::new(loc[0] as f32, loc[1] as f32, loc[2] as f32), cg);
-        f += fe;
-        mo += r.cross(fe);
+        match &e.kind {
+            EngineKind::Turbine(t) => {
+                let value = turbine(l, t, &e.slots, dt, trim);
+                if let Some(prop) = &e.thruster.propeller {
+                    let power = prop_drive::Power::Turbine(value as f64);
+                    if steady {
+                        prop_drive::steady_state(l, e, power, prop);
+                    }
+                    let out = prop_drive::prop_frame(l, e, power, prop, dt as f64);
+                    let (fe, me) = propeller_forces(&out, loc, cg);
+                    f += fe;
+                    mo += me;
+                } else {
+                    let thrust = value * l.g(e.slots.reverser_angle).cos();
+                    let (sp, cp) = l.g(e.slots.pitch_angle).sin_cos();
+                    let (sy, cy) = l.g(e.slots.yaw_angle).sin_cos();
+                    let fe = Vec3::new(thrust * cp * cy, thrust * cp * sy, -thrust * sp);
+                    let r = structural_to_body(Vec3::new(loc[0] as f32, loc[1] as f32, loc[2] as f32), cg);
+                    f += fe;
+                    mo += r.cross(fe);
+                }
+            }
+            EngineKind::Piston(p) => {
+                let prop = e.thruster.propeller.as_ref().expect("the loader gives a piston engine a propeller");
+                let power = prop_drive::Power::Piston(p);
+                if steady {
+                    prop_drive::steady_state(l, e, power, prop);
+                }
+                let out = prop_drive::prop_frame(l, e, power, prop, dt as f64);
+                let (fe, me) = propeller_forces(&out, loc, cg);
+                f += fe;
+                mo += me;
+            }
+        }
         if !trim && dt > 0.0 {
             consume_fuel(l, m, e, dt);
         }
     }
     l.set_v3([b::FBX_PROP, b::FBY_PROP, b::FBZ_PROP], f);
     l.set_v3([b::L_PROP, b::M_PROP, b::N_PROP], mo);
+}
+
+/// A propeller's body force and its moment about the CG: reaction torque and gyroscopic
+/// moment, plus the thrust acting at the hub shifted by the P-factor.
+fn propeller_forces(out: &crate::fdm::propeller::PropOutputs, loc: [f64; 3], cg: Vec3) -> (Vec3, Vec3) {
+    let fe = out.force.as_vec3();
+    let acting = Vec3::new(loc[0] as f32, (loc[1] + out.acting_shift[0]) as f32, (loc[2] + out.acting_shift[1]) as f32);
+    (fe, out.moment.as_vec3() + structural_to_body(acting, cg).cross(fe))
 }
 
 fn consume_fuel(l: &mut Lane, m: &Model, e: &crate::fdm::ir::Engine, dt: f32) {

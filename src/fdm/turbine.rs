@@ -2,7 +2,7 @@
 //! dynamics by rate-limited seeking, the rpm-squared thrust law, fuel flow, and the three
 //! afterburner methods. Units as JSBSim: lbf, % rpm, pph.
 
-use crate::fdm::ir::{Engine, TurbineParams};
+use crate::fdm::ir::{EngineSlots, TurbineParams};
 use crate::fdm::lane::Lane;
 use crate::fdm::props::b;
 
@@ -37,9 +37,7 @@ fn fn_or(l: &Lane, s: Option<u32>, default: f32) -> f32 {
 
 /// Calculates the engine for one frame and returns its thrust (lbf, before the thruster).
 /// `trim` selects JSBSim's trim phase (thrust straight from the throttle, no lag).
-pub fn turbine(l: &mut Lane, e: &Engine, dt: f32, trim: bool) -> f32 {
-    let p: &TurbineParams = &e.turbine;
-    let s = &e.slots;
+pub fn turbine(l: &mut Lane, p: &TurbineParams, s: &EngineSlots, dt: f32, trim: bool) -> f32 {
     let mut throttle = l.g(s.throttle_pos);
     let augment_cmd = if throttle > 1.0 { throttle - 1.0 } else { 0.0 };
     throttle = throttle.min(1.0);

@@ -19,6 +19,8 @@ pub const CASES: &[(&str, &str, f32, f32)] = &[
     ("global5000", "global5000", 8000.0, 0.6),
     // Engine 0's throttle (the bare name, as in JSBSim) to 0.95, engine 1's kept at trim.
     ("global5000-asym", "global5000", 8000.0, 0.6),
+    // A piston engine and fixed-pitch propeller, level at its reset01.xml altitude and 90 kt.
+    ("c172p-2000", "c172p", 2000.0, 0.141),
     ("x31a-8000", "configs/aircraft/x31a/x31a.xml", 8000.0, 0.6),
     ("x31a-10000", "configs/aircraft/x31a/x31a.xml", 10000.0, 0.65),
     ("f106-8000", "configs/aircraft/f106/f106.xml", 8000.0, 0.6),

@@ -127,6 +127,14 @@ impl Batch {
         }
     }
 
+    /// Runs `f` on every lane of every chunk (the per-lane kernels' view).
+    pub fn for_each_lane(&mut self, mut f: impl FnMut(&mut crate::fdm::lane::Lane)) {
+        let w = self.w;
+        for ch in &mut self.chunks {
+            for_lanes(&mut ch.x, w, &mut f);
+        }
+    }
+
     /// All slots of one instance.
     pub fn lane_state(&self, inst: usize) -> Vec<f32> {
         let (c, i) = self.place(inst);
@@ -235,15 +243,15 @@ pub fn run_frame(m: &Model, x: &mut [f32], w: usize, mode: Mode, seed: u32) {
     });
     let ctx = ops::OpCtx { dt: mode.fcs_dt, trim: mode.trimming, axes: &m.axes, tables: &m.tables, seed };
     // FGFCS first copies the engine commands to the positions; channels may override.
-    for e in &m.engines {
-        let (cmd, pos) = (e.slots.throttle_cmd as usize, e.slots.throttle_pos as usize);
+    for (cmd, pos) in m.engine_command_pairs() {
+        let (cmd, pos) = (cmd as usize, pos as usize);
         x.copy_within(cmd * w..(cmd + 1) * w, pos * w);
     }
     ops::run(&m.fcs, x, w, &ctx);
     for_lanes(x, w, |l| mass::mass_balance(l, &m.mass, &m.tanks));
     for_lanes(x, w, |l| aux::auxiliary(l, &m.metrics));
     ops::run(&m.propulsion_fns, x, w, &ctx);
-    for_lanes(x, w, |l| propulsion::propulsion(l, m, mode.dt, mode.dt == 0.0));
+    for_lanes(x, w, |l| propulsion::propulsion(l, m, mode.dt, mode.dt == 0.0, mode.trimming));
     for_lanes(x, w, forces::lift_coefficient);
     ops::run(&m.aero_fns, x, w, &ctx);
     for_lanes(x, w, |l| {

@@ -2,6 +2,7 @@
 //! balance (point masses), tanks, turbine engines with their thrusters, external forces and
 //! the reference geometry. The kernels of `src/fdm` (and their WGSL twins) read these.
 
+use super::engines::{Piston, Propeller};
 use super::slot::Slot;
 
 /// The frame an aerodynamic axis or external force is expressed in.
@@ -145,20 +146,29 @@ pub struct EngineSlots {
     pub yaw_angle: Slot,
 }
 
-/// A thruster (only `direct` is supported).
+/// A thruster: `direct` (the engine's thrust along its axis) or a propeller.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Thruster {
     /// Location, structural frame (in).
     pub location: [f64; 3],
     /// Orientation roll, pitch, yaw (rad), the initial values of the angle slots.
     pub orient: [f64; 3],
+    /// The propeller, when the thruster is one (else `direct`).
+    pub propeller: Option<Propeller>,
+}
+
+/// What kind of engine: its parameters (and a piston's own slots).
+#[derive(Debug, Clone, PartialEq)]
+pub enum EngineKind {
+    Turbine(TurbineParams),
+    Piston(Piston),
 }
 
 /// An engine with its thruster and feed tanks.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Engine {
     pub name: String,
-    pub turbine: TurbineParams,
+    pub kind: EngineKind,
     pub thruster: Thruster,
     pub feeds: Vec<u32>,
     pub slots: EngineSlots,
@@ -191,4 +201,19 @@ pub struct Metrics {
     pub aero_rp: [f64; 3],
     pub eyepoint: [f64; 3],
     pub vrp: [f64; 3],
+}
+
+impl Engine {
+    /// The turbine's parameters, when the engine is a turbine.
+    pub fn turbine(&self) -> Option<&TurbineParams> {
+        match &self.kind {
+            EngineKind::Turbine(t) => Some(t),
+            EngineKind::Piston(_) => None,
+        }
+    }
+
+    /// A turbine with a `direct` thruster: what the GPU kernels fly.
+    pub fn is_direct_turbine(&self) -> bool {
+        self.turbine().is_some() && self.thruster.propeller.is_none()
+    }
 }

@@ -13,11 +13,13 @@
 //! here, so `crate::fdm::ir::{Op, Pid, Model, ...}` is the one path to use.
 
 pub mod aircraft;
+pub mod engines;
 pub mod filters;
 pub mod ops;
 mod slot;
 
 pub use aircraft::*;
+pub use engines::*;
 pub use filters::*;
 pub use ops::*;
 pub use slot::Slot;
@@ -139,23 +141,63 @@ impl Model {
                 s.pitch_angle,
                 s.yaw_angle,
             ]);
-            let t = &e.turbine;
-            v.extend(
-                [
-                    t.idle_thrust_fn,
-                    t.mil_thrust_fn,
-                    t.aug_thrust_fn,
-                    t.injection_fn,
-                    t.n1_spool_up_fn,
-                    t.n1_spool_down_fn,
-                    t.n2_spool_up_fn,
-                    t.n2_spool_down_fn,
-                    t.tsfc_fn,
-                    t.atsfc_fn,
-                ]
-                .into_iter()
-                .flatten(),
-            );
+            if let Some(t) = e.turbine() {
+                v.extend(
+                    [
+                        t.idle_thrust_fn,
+                        t.mil_thrust_fn,
+                        t.aug_thrust_fn,
+                        t.injection_fn,
+                        t.n1_spool_up_fn,
+                        t.n1_spool_down_fn,
+                        t.n2_spool_up_fn,
+                        t.n2_spool_down_fn,
+                        t.tsfc_fn,
+                        t.atsfc_fn,
+                    ]
+                    .into_iter()
+                    .flatten(),
+                );
+            }
+            if let EngineKind::Piston(p) = &e.kind {
+                let s = &p.s;
+                v.extend([s.map_pa, s.map_inhg, s.tmap, s.power_hp, s.magnetos, s.mixture_cmd, s.mixture_pos, s.starter_gain]);
+            }
+            if let Some(p) = &e.thruster.propeller {
+                let s = &p.s;
+                v.extend([
+                    s.rpm,
+                    s.engine_rpm,
+                    s.advance_ratio,
+                    s.blade_angle,
+                    s.thrust_coefficient,
+                    s.helical_tip_mach,
+                    s.induced_velocity,
+                    s.power_required,
+                    s.torque,
+                    s.advance_cmd,
+                    s.advance_pos,
+                    s.feather_cmd,
+                    s.feather_pos,
+                ]);
+            }
+        }
+        v
+    }
+
+    /// The (command, position) slot pairs FGFCS copies before the channels run: each
+    /// engine's throttle, a piston's mixture, a propeller's advance and feather.
+    pub fn engine_command_pairs(&self) -> Vec<(Slot, Slot)> {
+        let mut v = Vec::new();
+        for e in &self.engines {
+            v.push((e.slots.throttle_cmd, e.slots.throttle_pos));
+            if let EngineKind::Piston(p) = &e.kind {
+                v.push((p.s.mixture_cmd, p.s.mixture_pos));
+            }
+            if let Some(p) = &e.thruster.propeller {
+                v.push((p.s.advance_cmd, p.s.advance_pos));
+                v.push((p.s.feather_cmd, p.s.feather_pos));
+            }
         }
         v
     }

@@ -58,10 +58,40 @@ pub struct TurbineAst {
     pub atsfc_fn: Option<FunctionAst>,
 }
 
+/// An engine file as read.
+#[derive(Debug, Clone, PartialEq)]
+pub enum EngineFileAst {
+    Turbine(Box<TurbineAst>),
+    Piston(super::engine_files::PistonAst),
+}
+
+impl EngineFileAst {
+    /// The engine's name (`name` attribute of its root).
+    pub fn name(&self) -> &str {
+        match self {
+            EngineFileAst::Turbine(t) => &t.name,
+            EngineFileAst::Piston(p) => &p.name,
+        }
+    }
+
+    /// The file's functions (engine tables and pre/post functions), names made full.
+    pub fn functions(&self) -> &[FunctionAst] {
+        match self {
+            EngineFileAst::Turbine(t) => &t.functions,
+            EngineFileAst::Piston(p) => &p.functions,
+        }
+    }
+}
+
 /// An engine instance as read.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EngineAst {
-    pub turbine: TurbineAst,
+    pub file: EngineFileAst,
+    /// The propeller, when the thruster is one (else `direct`).
+    pub propeller: Option<super::engine_files::PropellerAst>,
+    /// The thruster's `<sense>` (±1, default 1) and `<p_factor>` (default 0).
+    pub sense: f64,
+    pub p_factor: f64,
     pub feeds: Vec<u32>,
     pub thruster_location: [f64; 3],
     pub thruster_orient: [f64; 3],

@@ -12,6 +12,7 @@
 
 pub(crate) mod aircraft;
 pub mod embedded;
+pub(crate) mod engine_files;
 pub(crate) mod fcs;
 pub(crate) mod function;
 pub(crate) mod lower;
@@ -285,14 +286,26 @@ fn read_engine(c: &mut Ctx, e: roxmltree::Node, dirs: &[PathBuf], confine: &Conf
     let thruster_location = xml::child(th, "location").map(|l| xml::triple(c, l, ["x", "y", "z"], "IN", "IN")).unwrap_or([0.0; 3]);
     let thruster_orient = xml::child(th, "orient").map(|o| xml::triple(c, o, ["roll", "pitch", "yaw"], "DEG", "RAD")).unwrap_or([0.0; 3]);
     let loc = c.loc(e);
+    let sense = xml::child(th, "sense").and_then(|s| xml::parse_number(&xml::text(s))).map_or(1.0, |v| if v >= 0.0 { 1.0 } else { -1.0 });
+    let p_factor = xml::child(th, "p_factor").and_then(|s| xml::parse_number(&xml::text(s))).unwrap_or(0.0);
+    if p_factor < 0.0 {
+        c.err(th, "the P-factor must be at least zero");
+    }
+    let mut propeller = None;
     match th.attribute("file") {
         Some(tf) => match find_file(tf, dirs) {
             Some(tp) => {
                 let Some(tp) = confine.check(c, th, tf, tp) else { return };
-                let mut kind = String::new();
-                with_file(&tp, parts, c.issues, |_, n, _| kind = n.tag_name().name().to_string());
-                if !kind.is_empty() && kind != "direct" {
-                    c.err(th, format!("unsupported thruster <{kind}> in '{tf}' (only 'direct' is supported)"));
+                let mut bad = false;
+                with_file(&tp, parts, c.issues, |c, n, _| match n.tag_name().name() {
+                    "direct" => {}
+                    "propeller" => propeller = Some(engine_files::parse_propeller(c, n)),
+                    kind => {
+                        c.err(n, format!("unsupported thruster <{kind}> in '{tf}' (direct or propeller)"));
+                        bad = true;
+                    }
+                });
+                if bad {
                     return;
                 }
             }
@@ -306,15 +319,17 @@ fn read_engine(c: &mut Ctx, e: roxmltree::Node, dirs: &[PathBuf], confine: &Conf
             return;
         }
     }
-    let mut turbine = None;
-    with_file(&path, parts, c.issues, |c, n, _| {
-        if n.tag_name().name() == "turbine_engine" {
-            turbine = Some(aircraft::parse_turbine(c, n, index));
-        } else {
-            c.err(n, format!("unsupported engine type <{}> (only turbine_engine is supported)", n.tag_name().name()));
-        }
+    let mut file = None;
+    with_file(&path, parts, c.issues, |c, n, _| match n.tag_name().name() {
+        "turbine_engine" => file = Some(aircraft::EngineFileAst::Turbine(Box::new(aircraft::parse_turbine(c, n, index)))),
+        "piston_engine" => file = Some(aircraft::EngineFileAst::Piston(engine_files::parse_piston(c, n, index))),
+        other => c.err(n, format!("unsupported engine type <{other}> (turbine_engine or piston_engine)")),
     });
-    if let Some(turbine) = turbine {
-        parts.engines.push(aircraft::EngineAst { turbine, feeds, thruster_location, thruster_orient, loc });
+    if let Some(file) = file {
+        if matches!(file, aircraft::EngineFileAst::Piston(_)) && propeller.is_none() {
+            c.err(e, "a piston engine needs a propeller thruster");
+            return;
+        }
+        parts.engines.push(aircraft::EngineAst { file, propeller, sense, p_factor, feeds, thruster_location, thruster_orient, loc });
     }
 }

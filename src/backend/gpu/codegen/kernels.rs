@@ -73,7 +73,7 @@ impl Gen<'_> {
         let m = self.m;
         let mut s = String::new();
         for (k, e) in m.engines.iter().enumerate() {
-            let p = &e.turbine;
+            let Some(p) = e.turbine() else { continue };
             let sl = &e.slots;
             let _ = writeln!(
                 s,

@@ -4,7 +4,7 @@
 use super::super::aircraft::MassAst;
 use super::super::Parts;
 use super::builder::Builder;
-use super::propulsion::indexed;
+use super::engine_names::indexed;
 use crate::fdm::ir::{MassBalance, Metrics, PointMass, Slot};
 use crate::fdm::props::b;
 

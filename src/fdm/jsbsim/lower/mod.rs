@@ -18,9 +18,11 @@ mod aero;
 mod builder;
 mod channels;
 mod components;
+mod engine_names;
 mod expr;
 mod fold;
 mod mass;
+mod piston_prop;
 mod propulsion;
 
 use super::function::FunctionAst;
@@ -138,11 +140,13 @@ fn register_functions(bld: &mut Builder, parts: &Parts) {
         }
     }
     for e in &parts.engines {
-        for f in &e.turbine.functions {
+        for f in e.file.functions() {
             register_fn(bld, f, Phase::Propulsion);
         }
-        for f in e.turbine.tsfc_fn.iter().chain(e.turbine.atsfc_fn.iter()) {
-            register_fn(bld, f, Phase::Propulsion);
+        if let super::aircraft::EngineFileAst::Turbine(t) = &e.file {
+            for f in t.tsfc_fn.iter().chain(t.atsfc_fn.iter()) {
+                register_fn(bld, f, Phase::Propulsion);
+            }
         }
     }
     for f in &parts.aero.functions {

@@ -2,10 +2,14 @@
 //! then the propulsion phase: each turbine's functions evaluated and its parameters read
 //! with JSBSim's defaults.
 
-use super::super::aircraft::EngineAst;
+use super::super::aircraft::{EngineAst, EngineFileAst, TurbineAst};
 use super::super::Parts;
 use super::builder::{Builder, Phase};
-use crate::fdm::ir::{Engine, EngineSlots, Op, Slot, Tank, Thruster, TurbineParams};
+use super::engine_names::{engine_prop, indexed};
+use super::piston_prop::{define_piston_slots, define_propeller_slots, fcs_slot, piston_params, propeller_params};
+use crate::fdm::ir::{
+    Engine, EngineKind, EngineSlots, Op, Piston, PistonSlots, Propeller, PropellerSlots, Slot, Tank, Thruster, TurbineParams,
+};
 use crate::fdm::props::b;
 
 /// Defines each tank's properties and the total fuel.
@@ -27,10 +31,17 @@ pub(super) fn define_tanks(bld: &mut Builder, parts: &Parts) -> Vec<Tank> {
     tanks
 }
 
+/// The slots defined for one engine: the common ones, a piston's and a propeller's.
+pub(super) struct DefinedEngine {
+    pub slots: EngineSlots,
+    pub piston: Option<PistonSlots>,
+    pub propeller: Option<PropellerSlots>,
+}
+
 /// Defines each engine's properties and state slots.
-pub(super) fn define_engine_slots(bld: &mut Builder, parts: &Parts) -> Vec<EngineSlots> {
+pub(super) fn define_engine_slots(bld: &mut Builder, parts: &Parts) -> Vec<DefinedEngine> {
     let mut engine_slots = Vec::new();
-    for (i, _) in parts.engines.iter().enumerate() {
+    for (i, ast) in parts.engines.iter().enumerate() {
         let p = |w: &str| engine_prop(i, w);
         let s = EngineSlots {
             thrust: bld.define(&p("thrust-lbs"), 0.0),
@@ -54,17 +65,18 @@ pub(super) fn define_engine_slots(bld: &mut Builder, parts: &Parts) -> Vec<Engin
             pitch_angle: bld.define(&p("pitch-angle-rad"), parts.engines[i].thruster_orient[1]),
             yaw_angle: bld.define(&p("yaw-angle-rad"), parts.engines[i].thruster_orient[2]),
         };
-        for w in ["mixture-cmd-norm", "mixture-pos-norm", "advance-cmd-norm", "advance-pos-norm", "feather-cmd-norm", "feather-pos-norm"] {
-            bld.define(&indexed(&format!("fcs/{w}"), i), if w.starts_with("mixture") { 1.0 } else { 0.0 });
-        }
-        engine_slots.push(s);
+        let mut pair = |what: &str| [fcs_slot(bld, &format!("{what}-cmd-norm"), i), fcs_slot(bld, &format!("{what}-pos-norm"), i)];
+        let (mixture, advance, feather) = (pair("mixture"), pair("advance"), pair("feather"));
+        let piston = matches!(ast.file, EngineFileAst::Piston(_)).then(|| define_piston_slots(bld, i, mixture));
+        let propeller = ast.propeller.as_ref().map(|p| define_propeller_slots(bld, i, p, advance, feather));
+        engine_slots.push(DefinedEngine { slots: s, piston, propeller });
     }
     engine_slots
 }
 
 /// Lowers the propulsion phase: every engine's functions and parameters. Returns the engines
 /// and the phase's ops.
-pub(super) fn lower_engines(bld: &mut Builder, parts: &Parts, engine_slots: &[EngineSlots], tanks: &[Tank]) -> (Vec<Engine>, Vec<Op>) {
+pub(super) fn lower_engines(bld: &mut Builder, parts: &Parts, engine_slots: &[DefinedEngine], tanks: &[Tank]) -> (Vec<Engine>, Vec<Op>) {
     bld.memo.clear();
     bld.located.clear();
     bld.cse.clear();
@@ -75,56 +87,28 @@ pub(super) fn lower_engines(bld: &mut Builder, parts: &Parts, engine_slots: &[En
             let name = engine_prop(i, base);
             bld.functions.contains_key(&name).then(|| bld.eval_function(&name, Phase::Propulsion))
         };
-        for f in &e.turbine.functions {
+        for f in e.file.functions() {
             if let Some(n) = &f.name {
                 bld.eval_function(n, Phase::Propulsion);
             }
         }
-        let turbine = TurbineParams {
-            mil_thrust: turbine_number(e, "milthrust", 10000.0),
-            max_thrust: turbine_number(e, "maxthrust", 10000.0),
-            bypass_ratio: turbine_number(e, "bypassratio", 0.0),
-            bleed: turbine_number(e, "bleed", 0.0),
-            tsfc: turbine_number(e, "tsfc", 0.8),
-            atsfc: turbine_number(e, "atsfc", 1.7),
-            idle_n1: turbine_number(e, "idlen1", 30.0),
-            idle_n2: turbine_number(e, "idlen2", 60.0),
-            max_n1: turbine_number(e, "maxn1", 100.0),
-            max_n2: turbine_number(e, "maxn2", 100.0),
-            augmented: turbine_number(e, "augmented", 0.0) != 0.0,
-            aug_method: turbine_number(e, "augmethod", 0.0) as u32,
-            injected: turbine_number(e, "injected", 0.0) != 0.0,
-            injection_time: turbine_number(e, "injection-time", 30.0),
-            injection_n1_inc: turbine_number(e, "injection-N1-inc", 0.0),
-            injection_n2_inc: turbine_number(e, "injection-N2-inc", 0.0),
-            disable_windmill: turbine_number(e, "disable-windmill", 0.0) != 0.0,
-            idle_fuel_flow: turbine_number(e, "milthrust", 10000.0).powf(0.2) * 107.0,
-            idle_thrust_fn: fn_slot(bld, "IdleThrust"),
-            mil_thrust_fn: fn_slot(bld, "MilThrust"),
-            aug_thrust_fn: fn_slot(bld, "AugThrust"),
-            injection_fn: fn_slot(bld, "Injection"),
-            n1_spool_up_fn: fn_slot(bld, "N1SpoolUp"),
-            n1_spool_down_fn: fn_slot(bld, "N1SpoolDown"),
-            n2_spool_up_fn: fn_slot(bld, "N2SpoolUp"),
-            n2_spool_down_fn: fn_slot(bld, "N2SpoolDown"),
-            tsfc_fn: e.turbine.tsfc_fn.as_ref().and_then(|f| f.name.clone()).map(|n| bld.eval_function(&n, Phase::Propulsion)),
-            atsfc_fn: e.turbine.atsfc_fn.as_ref().and_then(|f| f.name.clone()).map(|n| bld.eval_function(&n, Phase::Propulsion)),
+        let defined = &engine_slots[i];
+        let propeller = match (&e.propeller, &defined.propeller) {
+            (Some(p), Some(s)) => Some(Propeller { p: propeller_params(p, e.sense, e.p_factor, e.thruster_orient[0]), s: s.clone() }),
+            _ => None,
         };
-        if turbine.idle_thrust_fn.is_none() || turbine.mil_thrust_fn.is_none() {
-            bld.issue(&e.loc, "turbine_engine needs IdleThrust and MilThrust functions");
-        }
-        if turbine.augmented && turbine.aug_thrust_fn.is_none() {
-            bld.issue(&e.loc, "an augmented turbine_engine needs an AugThrust function");
-        }
-        if turbine.augmented && turbine.aug_method > 2 {
-            bld.issue(&e.loc, format!("augmethod {} is not 0, 1 or 2", turbine.aug_method));
-        }
+        let kind = match &e.file {
+            EngineFileAst::Turbine(t) => EngineKind::Turbine(lower_turbine(bld, e, t, &fn_slot)),
+            EngineFileAst::Piston(p) => {
+                EngineKind::Piston(Piston { p: piston_params(p), s: defined.piston.clone().expect("defined with the engine") })
+            }
+        };
         engines.push(Engine {
-            name: e.turbine.name.clone(),
-            turbine,
-            thruster: Thruster { location: e.thruster_location, orient: e.thruster_orient },
+            name: e.file.name().to_string(),
+            kind,
+            thruster: Thruster { location: e.thruster_location, orient: e.thruster_orient, propeller },
             feeds: e.feeds.clone(),
-            slots: engine_slots[i].clone(),
+            slots: defined.slots.clone(),
         });
         for &f in &e.feeds {
             if f as usize >= tanks.len() {
@@ -135,23 +119,51 @@ pub(super) fn lower_engines(bld: &mut Builder, parts: &Parts, engine_slots: &[En
     (engines, std::mem::take(&mut bld.ops))
 }
 
+/// A turbine's parameters with JSBSim's defaults, its functions evaluated.
+fn lower_turbine(bld: &mut Builder, e: &EngineAst, t: &TurbineAst, fn_slot: &dyn Fn(&mut Builder, &str) -> Option<Slot>) -> TurbineParams {
+    let turbine = TurbineParams {
+        mil_thrust: turbine_number(t, "milthrust", 10000.0),
+        max_thrust: turbine_number(t, "maxthrust", 10000.0),
+        bypass_ratio: turbine_number(t, "bypassratio", 0.0),
+        bleed: turbine_number(t, "bleed", 0.0),
+        tsfc: turbine_number(t, "tsfc", 0.8),
+        atsfc: turbine_number(t, "atsfc", 1.7),
+        idle_n1: turbine_number(t, "idlen1", 30.0),
+        idle_n2: turbine_number(t, "idlen2", 60.0),
+        max_n1: turbine_number(t, "maxn1", 100.0),
+        max_n2: turbine_number(t, "maxn2", 100.0),
+        augmented: turbine_number(t, "augmented", 0.0) != 0.0,
+        aug_method: turbine_number(t, "augmethod", 0.0) as u32,
+        injected: turbine_number(t, "injected", 0.0) != 0.0,
+        injection_time: turbine_number(t, "injection-time", 30.0),
+        injection_n1_inc: turbine_number(t, "injection-N1-inc", 0.0),
+        injection_n2_inc: turbine_number(t, "injection-N2-inc", 0.0),
+        disable_windmill: turbine_number(t, "disable-windmill", 0.0) != 0.0,
+        idle_fuel_flow: turbine_number(t, "milthrust", 10000.0).powf(0.2) * 107.0,
+        idle_thrust_fn: fn_slot(bld, "IdleThrust"),
+        mil_thrust_fn: fn_slot(bld, "MilThrust"),
+        aug_thrust_fn: fn_slot(bld, "AugThrust"),
+        injection_fn: fn_slot(bld, "Injection"),
+        n1_spool_up_fn: fn_slot(bld, "N1SpoolUp"),
+        n1_spool_down_fn: fn_slot(bld, "N1SpoolDown"),
+        n2_spool_up_fn: fn_slot(bld, "N2SpoolUp"),
+        n2_spool_down_fn: fn_slot(bld, "N2SpoolDown"),
+        tsfc_fn: t.tsfc_fn.as_ref().and_then(|f| f.name.clone()).map(|n| bld.eval_function(&n, Phase::Propulsion)),
+        atsfc_fn: t.atsfc_fn.as_ref().and_then(|f| f.name.clone()).map(|n| bld.eval_function(&n, Phase::Propulsion)),
+    };
+    if turbine.idle_thrust_fn.is_none() || turbine.mil_thrust_fn.is_none() {
+        bld.issue(&e.loc, "turbine_engine needs IdleThrust and MilThrust functions");
+    }
+    if turbine.augmented && turbine.aug_thrust_fn.is_none() {
+        bld.issue(&e.loc, "an augmented turbine_engine needs an AugThrust function");
+    }
+    if turbine.augmented && turbine.aug_method > 2 {
+        bld.issue(&e.loc, format!("augmethod {} is not 0, 1 or 2", turbine.aug_method));
+    }
+    turbine
+}
+
 /// JSBSim's turbine defaults for an element absent from the file.
-pub(super) fn turbine_number(e: &EngineAst, key: &str, default: f64) -> f32 {
-    *e.turbine.numbers.get(key).unwrap_or(&default) as f32
-}
-
-pub(super) fn engine_prop(i: usize, what: &str) -> String {
-    if i == 0 {
-        format!("propulsion/engine/{what}")
-    } else {
-        format!("propulsion/engine[{i}]/{what}")
-    }
-}
-
-pub(super) fn indexed(base: &str, i: usize) -> String {
-    if i == 0 {
-        base.to_string()
-    } else {
-        format!("{base}[{i}]")
-    }
+pub(super) fn turbine_number(t: &TurbineAst, key: &str, default: f64) -> f32 {
+    *t.numbers.get(key).unwrap_or(&default) as f32
 }

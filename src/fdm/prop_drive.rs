@@ -1,0 +1,170 @@
+//! A propeller driven by a piston engine (or a turbine's output) on one lane: the lane's slots read into
+//! [`crate::fdm::piston`] and [`crate::fdm::propeller`], one frame run, the state and the
+//! properties written back; JSBSim's GetSteadyState (engine and propeller marched in 0.5 s
+//! steps until the thrust holds to 1e-4 lbf for 120 steps, at most 6,000) and InitRunning.
+
+use crate::fdm::ir::{Engine, Piston, Propeller};
+use crate::fdm::lane::Lane;
+use crate::fdm::mass::structural_to_body;
+use crate::fdm::piston::{piston, PistonInputs, PistonState, HP_TO_FTLBS, INHG_TO_PA, PSF_TO_PA};
+use crate::fdm::propeller::{propeller, thruster_transform, PropInputs, PropOutputs, PropState};
+use crate::fdm::props::b;
+use glam::{DVec3, Vec3};
+
+/// GetSteadyState's time step (s), its thrust tolerance (lbf), and its step counts.
+pub const STEADY_DT: f64 = 0.5;
+const STEADY_TOL: f64 = 0.0001;
+const STEADY_HOLD: u32 = 120;
+const STEADY_MAX: u32 = 6000;
+
+fn v3(l: &Lane, s: [u32; 3]) -> DVec3 {
+    l.v3(s).as_dvec3()
+}
+
+struct Drive {
+    piston: PistonState,
+    prop: PropState,
+    inputs: PistonInputs,
+    air: PropInputs,
+}
+
+/// What turns the propeller: a piston engine, or a turbine's output (JSBSim hands a
+/// turbine's thrust value to its thruster, which a propeller reads as ft·lbf/s).
+#[derive(Clone, Copy)]
+pub enum Power<'a> {
+    Piston(&'a Piston),
+    Turbine(f64),
+}
+
+fn read(l: &Lane, e: &Engine, power: Power, pr: &Propeller) -> Drive {
+    let (tmap, mixture, magnetos, starter_gain) = match power {
+        Power::Piston(p) => (l.g(p.s.tmap) as f64, l.g(p.s.mixture_pos) as f64, l.g(p.s.magnetos) as f64, l.g(p.s.starter_gain) as f64),
+        Power::Turbine(_) => (0.0, 0.0, 0.0, 0.0),
+    };
+    let s = &e.slots;
+    let loc = e.thruster.location;
+    let cg = l.v3([b::CG_X, b::CG_Y, b::CG_Z]);
+    let hub = structural_to_body(Vec3::new(loc[0] as f32, loc[1] as f32, loc[2] as f32), cg).as_dvec3();
+    let prop = PropState { rpm: l.g(pr.s.rpm) as f64, pitch: l.g(pr.s.blade_angle) as f64 };
+    Drive {
+        piston: PistonState { tmap, running: l.g(s.running) != 0.0, fuel_flow_lbs: l.g(s.fuel_flow_pph) as f64 / 3600.0 },
+        inputs: PistonInputs {
+            p_amb: l.g(b::P_PSF) as f64 * PSF_TO_PA,
+            p_total: l.g(b::PT_PSF) as f64 * PSF_TO_PA,
+            t_amb: l.g(b::T_R) as f64 / 1.8,
+            throttle: l.g(s.throttle_pos) as f64,
+            mixture,
+            magnetos,
+            starter: l.g(s.starter) != 0.0,
+            starter_gain,
+            starved: l.g(s.starved) != 0.0,
+            rpm: prop.rpm * pr.p.gear_ratio,
+        },
+        prop,
+        air: PropInputs {
+            aero_uvw: v3(l, [b::U_AERO, b::V_AERO, b::W_AERO]),
+            aero_pqr: v3(l, [b::P_AERO, b::Q_AERO, b::R_AERO]),
+            pqr_i: v3(l, [b::PI, b::QI, b::RI]),
+            rho: l.g(b::RHO) as f64,
+            sound_speed: l.g(b::A_FPS) as f64,
+            hub,
+            transform: thruster_transform(pr.p.roll, l.g(s.pitch_angle) as f64, l.g(s.yaw_angle) as f64),
+            advance: l.g(pr.s.advance_pos) as f64,
+            feathered: l.g(pr.s.feather_pos) != 0.0,
+        },
+    }
+}
+
+/// One step of the engine and its propeller; returns the engine's power (hp), manifold
+/// pressure and the propeller's outputs.
+fn step(d: &mut Drive, power: Power, pr: &Propeller, dt: f64) -> (f64, f64, PropOutputs) {
+    let (hp, map_pa, shaft) = match power {
+        Power::Piston(p) => {
+            d.inputs.rpm = d.prop.rpm * pr.p.gear_ratio;
+            let out = piston(&p.p, &mut d.piston, &d.inputs, dt);
+            let mut shaft = out.hp * HP_TO_FTLBS;
+            if d.inputs.rpm <= 0.1 {
+                shaft = shaft.max(0.0);
+            }
+            (out.hp, out.map_pa, shaft)
+        }
+        Power::Turbine(v) => (0.0, 0.0, v),
+    };
+    let prop = propeller(&pr.p, &mut d.prop, &d.air, shaft, dt);
+    (hp, map_pa, prop)
+}
+
+fn write_state(l: &mut Lane, e: &Engine, power: Power, pr: &Propeller, d: &Drive) {
+    if let Power::Piston(p) = power {
+        l.s(p.s.tmap, d.piston.tmap as f32);
+        l.s(e.slots.running, if d.piston.running { 1.0 } else { 0.0 });
+        l.s(e.slots.fuel_flow_pph, (d.piston.fuel_flow_lbs * 3600.0) as f32);
+        l.s(e.slots.fuel_flow_pps, d.piston.fuel_flow_lbs as f32);
+    }
+    l.s(pr.s.rpm, d.prop.rpm as f32);
+    l.s(pr.s.engine_rpm, (d.prop.rpm * pr.p.gear_ratio) as f32);
+    l.s(pr.s.blade_angle, d.prop.pitch as f32);
+}
+
+/// One frame of a propeller and what drives it, with time step `dt` (s): state and
+/// properties written back; returns the propeller's outputs for the force assembly.
+pub fn prop_frame(l: &mut Lane, e: &Engine, power: Power, pr: &Propeller, dt: f64) -> PropOutputs {
+    let mut d = read(l, e, power, pr);
+    let (hp, map_pa, out) = step(&mut d, power, pr, dt);
+    write_state(l, e, power, pr, &d);
+    if let Power::Piston(p) = power {
+        l.s(p.s.power_hp, hp as f32);
+        l.s(p.s.map_pa, map_pa as f32);
+        l.s(p.s.map_inhg, (map_pa / INHG_TO_PA) as f32);
+    }
+    l.s(e.slots.thrust, out.thrust as f32);
+    l.s(pr.s.advance_ratio, out.advance_ratio as f32);
+    l.s(pr.s.thrust_coefficient, out.thrust_coefficient as f32);
+    l.s(pr.s.helical_tip_mach, out.helical_tip_mach as f32);
+    l.s(pr.s.induced_velocity, out.induced_velocity as f32);
+    l.s(pr.s.power_required, out.power_required as f32);
+    l.s(pr.s.torque, out.torque as f32);
+    out
+}
+
+/// JSBSim's GetSteadyState for one engine: the engine and propeller marched in 0.5 s steps
+/// until the thrust changes by less than 1e-4 lbf for more than 120 steps (at most 6,000),
+/// the state kept (in f64 throughout, written back once).
+pub fn steady_state(l: &mut Lane, e: &Engine, power: Power, pr: &Propeller) {
+    march_to_steady_state(l, e, power, pr, None);
+}
+
+/// GetSteadyState, with (throttle, mixture) in place of the lane's positions when given.
+fn march_to_steady_state(l: &mut Lane, e: &Engine, power: Power, pr: &Propeller, controls: Option<(f64, f64)>) {
+    let mut d = read(l, e, power, pr);
+    if let Some((throttle, mixture)) = controls {
+        d.inputs.throttle = throttle;
+        d.inputs.mixture = mixture;
+    }
+    let (mut last, mut steady_count) = (0.0f64, 0u32);
+    for _ in 0..STEADY_MAX {
+        let (_, _, out) = step(&mut d, power, pr, STEADY_DT);
+        if (last - out.thrust).abs() < STEADY_TOL {
+            steady_count += 1;
+            if steady_count > STEADY_HOLD {
+                break;
+            }
+        } else {
+            steady_count = 0;
+        }
+        last = out.thrust;
+    }
+    write_state(l, e, power, pr, &d);
+}
+
+/// JSBSim's InitRunning for a piston engine: both magnetos on, the propeller at twice idle
+/// rpm, running; then its steady state at full throttle and a mixture of 1.3 × the
+/// pressure ratio. Those two are the propulsion model's inputs only: the flight controls
+/// keep their commands, which the next frame copies in again.
+pub fn init_running(l: &mut Lane, e: &Engine, p: &Piston, pr: &Propeller) {
+    l.s(p.s.magnetos, 3.0);
+    l.s(pr.s.rpm, (2.0 * p.p.idle_rpm / pr.p.gear_ratio) as f32);
+    l.s(e.slots.running, 1.0);
+    let mixture = l.g(b::DELTA_ATM) as f64 * 1.3;
+    march_to_steady_state(l, e, Power::Piston(p), pr, Some((1.0, mixture)));
+}
