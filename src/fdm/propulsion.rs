@@ -3,7 +3,7 @@
 //! tanks of the highest priority that still hold usable fuel. In a trim evaluation a piston
 //! engine and its propeller are first marched to their steady state (GetSteadyState).
 
-use crate::fdm::ir::{EngineKind, Model};
+use crate::fdm::ir::{Engine, EngineKind, Model, Propeller};
 use crate::fdm::lane::Lane;
 use crate::fdm::mass::structural_to_body;
 use crate::fdm::prop_drive;
@@ -19,40 +19,24 @@ pub fn propulsion(l: &mut Lane, m: &Model, dt: f32, trim: bool, steady: bool) {
     let mut mo = Vec3::ZERO;
     for e in &m.engines {
         let loc = e.thruster.location;
-        match &e.kind {
-            EngineKind::Turbine(t) => {
+        let (fe, me) = match (&e.kind, &e.thruster.propeller) {
+            (EngineKind::Turbine(t), None) => {
+                let thrust = turbine(l, t, &e.slots, dt, trim) * l.g(e.slots.reverser_angle).cos();
+                let (sp, cp) = l.g(e.slots.pitch_angle).sin_cos();
+                let (sy, cy) = l.g(e.slots.yaw_angle).sin_cos();
+                let fe = Vec3::new(thrust * cp * cy, thrust * cp * sy, -thrust * sp);
+                let r = structural_to_body(Vec3::new(loc[0] as f32, loc[1] as f32, loc[2] as f32), cg);
+                (fe, r.cross(fe))
+            }
+            (EngineKind::Turbine(t), Some(prop)) => {
                 let value = turbine(l, t, &e.slots, dt, trim);
-                if let Some(prop) = &e.thruster.propeller {
-                    let power = prop_drive::Power::Turbine(value as f64);
-                    if steady {
-                        prop_drive::steady_state(l, e, power, prop);
-                    }
-                    let out = prop_drive::prop_frame(l, e, power, prop, dt as f64);
-                    let (fe, me) = propeller_forces(&out, loc, cg);
-                    f += fe;
-                    mo += me;
-                } else {
-                    let thrust = value * l.g(e.slots.reverser_angle).cos();
-                    let (sp, cp) = l.g(e.slots.pitch_angle).sin_cos();
-                    let (sy, cy) = l.g(e.slots.yaw_angle).sin_cos();
-                    let fe = Vec3::new(thrust * cp * cy, thrust * cp * sy, -thrust * sp);
-                    let r = structural_to_body(Vec3::new(loc[0] as f32, loc[1] as f32, loc[2] as f32), cg);
-                    f += fe;
-                    mo += r.cross(fe);
-                }
+                drive_propeller(l, e, prop_drive::Power::Turbine(value as f64), prop, steady, dt, cg)
             }
-            EngineKind::Piston(p) => {
-                let prop = e.thruster.propeller.as_ref().expect("the loader gives a piston engine a propeller");
-                let power = prop_drive::Power::Piston(p);
-                if steady {
-                    prop_drive::steady_state(l, e, power, prop);
-                }
-                let out = prop_drive::prop_frame(l, e, power, prop, dt as f64);
-                let (fe, me) = propeller_forces(&out, loc, cg);
-                f += fe;
-                mo += me;
-            }
-        }
+            (EngineKind::Piston(p), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Piston(p), prop, steady, dt, cg),
+            (EngineKind::Piston(_), None) => unreachable!("the loader gives a piston engine a propeller"),
+        };
+        f += fe;
+        mo += me;
         if !trim && dt > 0.0 {
             consume_fuel(l, m, e, dt);
         }
@@ -61,9 +45,15 @@ pub fn propulsion(l: &mut Lane, m: &Model, dt: f32, trim: bool, steady: bool) {
     l.set_v3([b::L_PROP, b::M_PROP, b::N_PROP], mo);
 }
 
-/// A propeller's body force and its moment about the CG: reaction torque and gyroscopic
-/// moment, plus the thrust acting at the hub shifted by the P-factor.
-fn propeller_forces(out: &crate::fdm::propeller::PropOutputs, loc: [f64; 3], cg: Vec3) -> (Vec3, Vec3) {
+/// One frame of a propeller and what drives it (marched to its steady state first in a trim
+/// evaluation): its body force and its moment about the CG, reaction torque and gyroscopic
+/// moment plus the thrust acting at the hub shifted by the P-factor.
+fn drive_propeller(l: &mut Lane, e: &Engine, power: prop_drive::Power, prop: &Propeller, steady: bool, dt: f32, cg: Vec3) -> (Vec3, Vec3) {
+    if steady {
+        prop_drive::steady_state(l, e, power, prop);
+    }
+    let out = prop_drive::prop_frame(l, e, power, prop, dt as f64);
+    let loc = e.thruster.location;
     let fe = out.force.as_vec3();
     let acting = Vec3::new(loc[0] as f32, (loc[1] + out.acting_shift[0]) as f32, (loc[2] + out.acting_shift[1]) as f32);
     (fe, out.moment.as_vec3() + structural_to_body(acting, cg).cross(fe))
