@@ -1,12 +1,17 @@
 #!/usr/bin/env python3
 """Fly one case in ftma and in JSBSim and compare them against the flight-dynamics tolerances.
 
-For an aircraft: trim both at the IC (8,000 ft / Mach 0.6 by default), compare the trims,
-then fly 30 s with a small elevator doublet (-0.05 at 5 s, +0.05 at 6 s, 0 at 7 s) and a
-throttle step (+0.1 at 15 s, from JSBSim's trimmed throttle), and compare the trajectories.
+For an aircraft: trim both at the IC (8,000 ft / Mach 0.6 by default; --altitude-ft, --mach
+or --vc-kts, --gamma-deg, --lat-deg, --lon-deg and --heading-deg are passed the same to both),
+compare the trims, then fly 30 s with a small elevator doublet (-0.05 at 5 s, +0.05 at 6 s, 0
+at 7 s) and a throttle step (+0.1 at 15 s, from JSBSim's trimmed throttle of engine 0), and
+compare the trajectories. The controls file sets the bare `fcs/throttle-cmd-norm`, which is
+engine 0's throttle only (JSBSim's meaning, and ftma's): a multi-engine aircraft flies on with
+throttles that differ. An aircraft without engines gets the doublet only.
 Prints one JSON object; exit 0 when every tolerance holds, 1 otherwise, 2 on a failure to run.
 
     python scripts/compare_jsbsim.py --aircraft f16 [--ftma target/release/ftma] [--keep DIR]
+    python scripts/compare_jsbsim.py --aircraft c172p --altitude-ft 2000 --vc-kts 90 --gamma-deg 3
 """
 
 from __future__ import annotations
@@ -56,12 +61,25 @@ def main() -> int:
     ap.add_argument("--ftma", default=os.path.join(HERE, "..", "target", "release", "ftma"))
     ap.add_argument("--python", default=sys.executable, help="Python with jsbsim installed")
     ap.add_argument("--altitude-ft", default="8000")
-    ap.add_argument("--mach", default="0.6")
+    ap.add_argument("--mach", default=None, help="Mach number (default 0.6 unless --vc-kts)")
+    ap.add_argument("--vc-kts", default=None, help="calibrated airspeed (kt), instead of --mach")
+    ap.add_argument("--gamma-deg", default=None)
+    ap.add_argument("--lat-deg", default=None)
+    ap.add_argument("--lon-deg", default=None)
+    ap.add_argument("--heading-deg", default=None)
     ap.add_argument("--duration", default="30")
     ap.add_argument("--keep", help="directory to keep the CSV files in")
     a = ap.parse_args()
-    ic = ["--aircraft", a.aircraft, "--altitude-ft", a.altitude_ft, "--mach", a.mach]
-    out: dict = {"aircraft": a.aircraft}
+    if a.mach is not None and a.vc_kts is not None:
+        ap.error("give --mach or --vc-kts, not both")
+    # The same IC options, as the same strings, to ftma and to the oracle (`--opt=value`, so a
+    # negative value is not taken for an option).
+    ic = ["--aircraft", a.aircraft, f"--altitude-ft={a.altitude_ft}"]
+    ic.append(f"--vc-kts={a.vc_kts}" if a.vc_kts is not None else f"--mach={a.mach if a.mach is not None else '0.6'}")
+    for opt in ("gamma_deg", "lat_deg", "lon_deg", "heading_deg"):
+        if getattr(a, opt) is not None:
+            ic.append(f"--{opt.replace('_', '-')}={getattr(a, opt)}")
+    out: dict = {"aircraft": a.aircraft, "ic": ic[2:]}
     try:
         jt = json.loads(run([a.python, ORACLE, "trim", *ic, "--json"]))
         ft = json.loads(run([a.ftma, "trim", *ic, "--json"]))
@@ -70,22 +88,24 @@ def main() -> int:
         return 2
     trim = {
         "alpha_deg": abs(ft["alpha_deg"] - jt["alpha_deg"]),
-        "throttle": max(abs(x - y) for x, y in zip(ft["throttle_cmd"], jt["throttle_cmd"])),
+        "throttle": max((abs(x - y) for x, y in zip(ft["throttle_cmd"], jt["throttle_cmd"])), default=0.0),
         "pitch_trim": abs(ft["pitch_trim_cmd"] - jt["pitch_trim_cmd"]),
     }
     out["trim"] = {"ftma": {k: ft[k] for k in ("alpha_deg", "throttle_cmd", "pitch_trim_cmd")}, "jsbsim": {k: jt[k] for k in ("alpha_deg", "throttle_cmd", "pitch_trim_cmd")}, "diff": trim}
-    thr = jt["throttle_cmd"][0]
+    thr = jt["throttle_cmd"][0] if jt["throttle_cmd"] else None  # engine 0's; None: no engine
     d = a.keep or tempfile.mkdtemp(prefix="ftma-cmp-")
     os.makedirs(d, exist_ok=True)
     # File names from the aircraft's name (a path's stem), so a path does not leak into them.
     stem = os.path.splitext(os.path.basename(a.aircraft))[0]
     ctl = os.path.join(d, f"{stem}-controls.csv")
     with open(ctl, "w") as f:
-        f.write("t,fcs/elevator-cmd-norm,fcs/throttle-cmd-norm\n")
-        for t, e, th in [(0, 0, thr), (5, -0.05, thr), (6, 0.05, thr), (7, 0, thr), (15, 0, min(thr + 0.1, 1.0))]:
-            f.write(f"{t},{e},{th}\n")
+        f.write("t,fcs/elevator-cmd-norm" + (",fcs/throttle-cmd-norm" if thr is not None else "") + "\n")
+        for t, e, th in [(0, 0, thr), (5, -0.05, thr), (6, 0.05, thr), (7, 0, thr),
+                         (15, 0, None if thr is None else min(thr + 0.1, 1.0))]:
+            f.write(f"{t},{e}" + (f",{th}" if th is not None else "") + "\n")
     fo, jo = os.path.join(d, f"{stem}-ftma.csv"), os.path.join(d, f"{stem}-jsbsim.csv")
-    rec = ",".join(RECORD)
+    record = [k for k in RECORD if thr is not None or not k.startswith("propulsion/")]
+    rec = ",".join(record)
     try:
         run([a.ftma, "fly", *ic, "--duration", a.duration, "--controls", ctl, "--record", rec, "--out", fo])
         run([a.python, ORACLE, "fly", *ic, "--duration", a.duration, "--controls", ctl, "--record", rec, "--out", jo])
@@ -96,7 +116,7 @@ def main() -> int:
     fr, jr = read_csv(fo), read_csv(jo)
     n = min(len(fr), len(jr))
     fly = {}
-    for k in RECORD:
+    for k in record:
         diff = angle_diff if k.startswith("attitude/ps") else (lambda x, y: abs(x - y))
         ds = [diff(fr[i][k], jr[i][k]) for i in range(n)]
         m = max(ds)

@@ -317,25 +317,40 @@ def setup(args, jsbsim):
     root = resolve_root(args.jsbsim_root, jsbsim)
     ac = resolve_aircraft(args.aircraft, root)
     init_props = parse_init_props(args.init_prop)
+    vc_kts = getattr(args, "vc_kts", None)
+    if vc_kts is not None and args.mach is not None:
+        raise OracleError("give --mach or --vc-kts, not both", EXIT_USAGE)
+    if vc_kts is None and args.mach is None:
+        args.mach = 0.6  # ftma's default speed
     fdm = load_fdm(jsbsim, root, ac)
     trim_ms = init_and_trim(fdm, jsbsim, ac, args.altitude_ft, args.mach,
                             args.lat_deg, args.lon_deg, args.heading_deg,
-                            args.gamma_deg, init_props, args.trim)
+                            args.gamma_deg, init_props, args.trim, vc_kts=vc_kts)
     return fdm, ac, root, trim_ms
 
 
 def init_and_trim(fdm, jsbsim, ac, alt_ft, mach, lat, lon, psi, gamma,
-                  init_props, mode):
-    for what, v in (("--altitude-ft", alt_ft), ("--mach", mach), ("--lat-deg", lat),
+                  init_props, mode, vc_kts=None):
+    """Set the IC (speed: ic/vc-kts when vc_kts is given, else ic/mach), start the engines
+    and trim in `mode`."""
+    speed = ("--vc-kts", vc_kts) if vc_kts is not None else ("--mach", mach)
+    for what, v in (("--altitude-ft", alt_ft), speed, ("--lat-deg", lat),
                     ("--lon-deg", lon), ("--heading-deg", psi), ("--gamma-deg", gamma)):
         if not math.isfinite(v):
             raise OracleError(f"{what} must be finite", EXIT_USAGE)
+    if vc_kts is not None and not vc_kts > 0:
+        raise OracleError(f"--vc-kts {vc_kts} must be > 0", EXIT_USAGE)
+    speed_text = f"{vc_kts} kt CAS" if vc_kts is not None else f"Mach {mach}"
     # Order matters: latitude changes the gravity/atmosphere reference, so
-    # set position first, then altitude, then Mach, then angles.
+    # set position first, then altitude, then the speed (Mach or calibrated
+    # airspeed), then angles.
     fdm["ic/lat-geod-deg"] = lat
     fdm["ic/long-gc-deg"] = lon
     fdm["ic/h-sl-ft"] = alt_ft
-    fdm["ic/mach"] = mach
+    if vc_kts is not None:
+        fdm["ic/vc-kts"] = vc_kts
+    else:
+        fdm["ic/mach"] = mach
     fdm["ic/psi-true-deg"] = psi
     fdm["ic/gamma-deg"] = gamma
     for name, val in init_props:
@@ -365,7 +380,7 @@ def init_and_trim(fdm, jsbsim, ac, alt_ft, mach, lat, lon, psi, gamma,
         report = stop_log_capture() if capture else ""
         if report:
             log("JSBSim trim report:\n" + report)
-        raise OracleError(f"{mode} trim failed for {ac.label} at {alt_ft} ft / Mach {mach}: "
+        raise OracleError(f"{mode} trim failed for {ac.label} at {alt_ft} ft / {speed_text}: "
                           f"{type(e).__name__}: {e}; "
                           f"{summarize_trim_report(report) or failed_trim_state(fdm)}",
                           EXIT_TRIM)
@@ -545,6 +560,7 @@ def trim_report(fdm, ac, args, trim_ms, jsbsim) -> dict:
         "aircraft_xml": ac.xml,
         "altitude_ft": args.altitude_ft,
         "mach": args.mach,
+        "vc_kts": getattr(args, "vc_kts", None),
         "trim": args.trim,
         "n_engines": ne,
         "alpha_deg": get_prop(fdm, "aero/alpha-deg"),
@@ -908,7 +924,10 @@ def add_common(p):
                    help="aircraft XML file path, or a name under the root: aircraft/A/A.xml")
     add_root(p)
     p.add_argument("--altitude-ft", type=float, default=8000.0, metavar="H")
-    p.add_argument("--mach", type=float, default=0.6, metavar="M")
+    p.add_argument("--mach", type=float, default=None, metavar="M",
+                   help="Mach number (default 0.6 unless --vc-kts is given)")
+    p.add_argument("--vc-kts", type=float, default=None, metavar="KTS",
+                   help="calibrated airspeed in kt (sets ic/vc-kts), instead of --mach")
     p.add_argument("--lat-deg", type=float, default=0.0)
     p.add_argument("--lon-deg", type=float, default=0.0)
     p.add_argument("--heading-deg", type=float, default=0.0)

@@ -510,6 +510,13 @@ pub struct BenchFdmArgs {
     /// Simulated seconds per instance.
     #[arg(long, default_value_t = 10.0)]
     pub seconds: f64,
+    /// Altitude of the trimmed start (ft above sea level).
+    #[arg(long, default_value_t = 8000.0)]
+    pub altitude_ft: f32,
+    /// Mach number of the trimmed start (default 0.6; a light aircraft needs its own, e.g.
+    /// the c172p 0.141 at 2,000 ft).
+    #[arg(long, default_value_t = 0.6)]
+    pub mach: f32,
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,

@@ -14,6 +14,9 @@ use std::sync::Arc;
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct FdmBench {
     pub aircraft: String,
+    /// The trimmed start: altitude (ft) and Mach number.
+    pub altitude_ft: f32,
+    pub mach: f32,
     pub instances: usize,
     pub threads: usize,
     pub frames: usize,
@@ -43,19 +46,23 @@ pub struct FdmBench {
 /// How `ftma bench fdm` measures (flags of the same names).
 #[derive(Debug, Clone, Default)]
 pub struct FdmOptions {
+    /// The trimmed start's altitude (ft) and Mach number.
+    pub altitude_ft: f32,
+    pub mach: f32,
     pub perturb: bool,
     pub repeats: usize,
     pub min_wall_s: f64,
     pub verify: bool,
 }
 
-/// Runs JSBSim's own benchmark (the oracle script) for the same aircraft and duration.
-pub fn jsbsim_frames_per_second(aircraft: &str, seconds: f64) -> Result<f64, Error> {
+/// Runs JSBSim's own benchmark (the oracle script) for the same aircraft, start and duration.
+pub fn jsbsim_frames_per_second(aircraft: &str, seconds: f64, altitude_ft: f32, mach: f32) -> Result<f64, Error> {
     let python = std::env::var("FTMA_PYTHON").unwrap_or_else(|_| "python3".into());
     let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/jsbsim_oracle.py");
     let out = std::process::Command::new(&python)
         .arg(&script)
         .args(["bench", "--aircraft", aircraft, "--seconds", &seconds.max(10.0).to_string(), "--repeat", "3"])
+        .args(["--altitude-ft", &altitude_ft.to_string(), "--mach", &mach.to_string()])
         .output()
         .map_err(|e| Error::Usage(format!("cannot run {python} {}: {e}", script.display())))?;
     if !out.status.success() {
@@ -70,7 +77,7 @@ pub fn cpu_name() -> String {
     crate::host::cpu_model().unwrap_or_else(|| "unknown".into())
 }
 
-/// Trims the aircraft at 8,000 ft / Mach 0.6 and flies `instances` copies for `seconds` on
+/// Trims the aircraft at the options' altitude and Mach number and flies `instances` copies for `seconds` on
 /// `backend` (`threads` CPU workers; a GPU's shader compilation and warm-up excluded).
 pub fn measure(
     backend: &Backend,
@@ -92,7 +99,7 @@ pub fn measure(
             model.n_slots(),
         )));
     }
-    let state = start_state(&model, &Start::trimmed(InitialCondition::new(8000.0, Speed::Mach(0.6))))?;
+    let state = start_state(&model, &Start::trimmed(InitialCondition::new(o.altitude_ft, Speed::Mach(o.mach))))?;
     let frames = ((seconds / DT as f64).round() as usize).max(1);
     let mut batch = crate::fdm::start::replicate(model.clone(), &state, instances);
     if o.perturb {
@@ -118,6 +125,8 @@ pub fn measure(
     let fps = (best.1 * instances) as f64 / best.0;
     Ok(FdmBench {
         aircraft: aircraft.to_string(),
+        altitude_ft: o.altitude_ft,
+        mach: o.mach,
         instances,
         threads: if cpu { threads } else { 0 },
         frames: best.1,
@@ -178,10 +187,17 @@ fn report(a: &BenchFdmArgs, device: &DeviceArgs) -> Result<(String, Option<Strin
     if !(a.min_wall >= 0.0 && a.min_wall.is_finite()) {
         return Err(Error::Usage(format!("--min-wall {}: give a number of seconds, at least 0", a.min_wall)));
     }
-    let o = FdmOptions { perturb: a.perturb, repeats: a.repeat, min_wall_s: a.min_wall, verify: a.verify };
+    let o = FdmOptions {
+        altitude_ft: a.altitude_ft,
+        mach: a.mach,
+        perturb: a.perturb,
+        repeats: a.repeat,
+        min_wall_s: a.min_wall,
+        verify: a.verify,
+    };
     let mut r = measure(&backend, &a.aircraft, a.jsbsim_root.as_deref(), a.instances, a.seconds, threads, &o)?;
     if a.jsbsim && backend.is_cpu() {
-        let j = jsbsim_frames_per_second(&a.aircraft, a.seconds)?;
+        let j = jsbsim_frames_per_second(&a.aircraft, a.seconds, a.altitude_ft, a.mach)?;
         r.jsbsim_frames_per_second = Some(j);
         r.ratio_per_core = Some(r.frames_per_second_per_core / j);
     }

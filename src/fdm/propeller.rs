@@ -55,6 +55,10 @@ pub struct PropOutputs {
 
 /// FGForce's custom transform for a thruster oriented (roll, pitch, yaw) to the body.
 pub fn thruster_transform(roll: f64, pitch: f64, yaw: f64) -> DMat3 {
+    if roll == 0.0 && pitch == 0.0 && yaw == 0.0 {
+        // The same matrix the general form gives, without six sines and cosines per frame.
+        return DMat3::IDENTITY;
+    }
     let (sp, cp) = pitch.sin_cos();
     let (sr, cr) = roll.sin_cos();
     let (sy, cy) = yaw.sin_cos();

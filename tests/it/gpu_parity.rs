@@ -18,11 +18,15 @@ use rand::Rng;
 use std::sync::Arc;
 
 fn ic(aircraft: &str) -> AircraftIc {
+    ic_at(aircraft, 8000.0, 0.6)
+}
+
+fn ic_at(aircraft: &str, altitude_ft: f32, mach: f32) -> AircraftIc {
     AircraftIc {
         aircraft: aircraft.into(),
         jsbsim_root: None,
-        altitude_ft: 8000.0,
-        mach: Some(0.6),
+        altitude_ft,
+        mach: Some(mach),
         vc_kts: None,
         lat_deg: 0.0,
         lon_deg: 0.0,
@@ -39,8 +43,9 @@ fn rel(a: f32, b: f32, floor: f32) -> f32 {
 
 /// Trimmed aircraft in `n` lanes, lane i > 0 perturbed (seeded) in attitude rates, speed and
 /// controls so the fixed kernels see varied inputs.
-fn perturbed(aircraft: &str, n: usize, seed: u64) -> Batch {
-    let (one, _) = ftma::commands::aircraft_start::start(&ic(aircraft), TrimChoice::Full).unwrap_or_else(|e| panic!("{aircraft}: {e}"));
+fn perturbed(ic: &AircraftIc, n: usize, seed: u64) -> Batch {
+    let aircraft = &ic.aircraft;
+    let (one, _) = ftma::commands::aircraft_start::start(ic, TrimChoice::Full).unwrap_or_else(|e| panic!("{aircraft}: {e}"));
     let state = one.lane_state(0);
     let mut batch = Batch::new(one.model.clone(), n);
     let mut rng = Pcg32::new(seed, 3);
@@ -64,61 +69,100 @@ fn perturbed(aircraft: &str, n: usize, seed: u64) -> Batch {
     batch
 }
 
+/// One frame of 16 perturbed lanes on the GPU and the CPU: the largest relative errors of
+/// the body accelerations (translational floor 1 ft/s², rotational `rot_floor` rad/s²), and
+/// of the propulsion moments (floor 1 lbf·ft), or why not.
+fn one_frame_errors(ctx: &Arc<ftma::backend::gpu::GpuContext>, ic: &AircraftIc, rot_floor: f32) -> Option<String> {
+    let ac = &ic.aircraft;
+    let n = 16;
+    let mut cpu = perturbed(ic, n, 11);
+    let t = std::time::Instant::now();
+    let mut gpu = GpuBatch::new(ctx.clone(), cpu.model.clone(), n, TaskSpec::none()).unwrap_or_else(|e| panic!("{ac}: {e}"));
+    gpu.upload(&cpu);
+    gpu.run(1, Mode::RUN).unwrap();
+    let x = gpu.read_state().unwrap();
+    let compile_s = t.elapsed().as_secs_f64();
+    cpu.run(1, Mode::RUN);
+    let (mut tr, mut rot, mut prop, mut worst) = (0.0f32, 0.0f32, 0.0f32, (0.0f32, String::new()));
+    for i in 0..n {
+        let g = gpu.lane_of(&x, i);
+        let c = cpu.lane_state(i);
+        let acc = |v: &[f32], s: [u32; 3]| s.map(|k| v[k as usize]);
+        let norm = |a: [f32; 3]| (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        let d3 = |a: [f32; 3], bb: [f32; 3]| norm([a[0] - bb[0], a[1] - bb[1], a[2] - bb[2]]);
+        let (gt, ct) = (acc(&g, [b::UDOT, b::VDOT, b::WDOT]), acc(&c, [b::UDOT, b::VDOT, b::WDOT]));
+        let (gr, cr) = (acc(&g, [b::PDOT, b::QDOT, b::RDOT]), acc(&c, [b::PDOT, b::QDOT, b::RDOT]));
+        tr = tr.max(d3(gt, ct) / norm(ct).max(1.0));
+        rot = rot.max(d3(gr, cr) / norm(cr).max(rot_floor));
+        let (gp, cp) = (acc(&g, [b::L_PROP, b::M_PROP, b::N_PROP]), acc(&c, [b::L_PROP, b::M_PROP, b::N_PROP]));
+        prop = prop.max(d3(gp, cp) / norm(cp).max(1.0));
+        for s in 0..c.len() {
+            if s as u32 == b::INSTANCE || !c[s].is_finite() {
+                continue;
+            }
+            let r = rel(g[s], c[s], 1.0);
+            if r > worst.0 {
+                worst = (r, cpu.model.slots[s].name.clone());
+            }
+        }
+    }
+    eprintln!(
+        "{ac}: one frame GPU vs CPU, {n} lanes: rel. error translational {tr:.2e}, rotational {rot:.2e}, propulsion moments {prop:.2e}; worst slot {} {:.2e} ({} ops, {compile_s:.1} s incl. compile)",
+        worst.1, worst.0, gpu.generated.ops
+    );
+    (tr > 1e-3 || rot > 1e-3 || prop > 1e-5)
+        .then(|| format!("{ac}: translational {tr:.2e}, rotational {rot:.2e}, propulsion moments {prop:.2e}"))
+}
+
 #[test]
 fn one_frame_of_every_matched_aircraft() {
     let Some(ctx) = gpu_support::context_or_skip("one_frame_of_every_matched_aircraft") else { return };
     if common::jsbsim_root_or_skip("one_frame_of_every_matched_aircraft").is_none() {
         return;
     }
-    let mut bad = vec![];
-    for ac in common::AIRCRAFT {
-        let n = 16;
-        let mut cpu = perturbed(ac, n, 11);
-        let t = std::time::Instant::now();
-        let mut gpu = GpuBatch::new(ctx.clone(), cpu.model.clone(), n, TaskSpec::none()).unwrap_or_else(|e| panic!("{ac}: {e}"));
-        gpu.upload(&cpu);
-        gpu.run(1, Mode::RUN).unwrap();
-        let x = gpu.read_state().unwrap();
-        let compile_s = t.elapsed().as_secs_f64();
-        cpu.run(1, Mode::RUN);
-        let (mut tr, mut rot, mut worst) = (0.0f32, 0.0f32, (0.0f32, String::new()));
-        for i in 0..n {
-            let g = gpu.lane_of(&x, i);
-            let c = cpu.lane_state(i);
-            let acc = |v: &[f32], s: [u32; 3]| s.map(|k| v[k as usize]);
-            let norm = |a: [f32; 3]| (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-            let d3 = |a: [f32; 3], bb: [f32; 3]| norm([a[0] - bb[0], a[1] - bb[1], a[2] - bb[2]]);
-            let (gt, ct) = (acc(&g, [b::UDOT, b::VDOT, b::WDOT]), acc(&c, [b::UDOT, b::VDOT, b::WDOT]));
-            let (gr, cr) = (acc(&g, [b::PDOT, b::QDOT, b::RDOT]), acc(&c, [b::PDOT, b::QDOT, b::RDOT]));
-            tr = tr.max(d3(gt, ct) / norm(ct).max(1.0));
-            rot = rot.max(d3(gr, cr) / norm(cr).max(0.01));
-            for s in 0..c.len() {
-                if s as u32 == b::INSTANCE || !c[s].is_finite() {
-                    continue;
-                }
-                let r = rel(g[s], c[s], 1.0);
-                if r > worst.0 {
-                    worst = (r, cpu.model.slots[s].name.clone());
-                }
-            }
-        }
-        eprintln!(
-            "{ac}: one frame GPU vs CPU, {n} lanes: rel. error translational {tr:.2e}, rotational {rot:.2e}; worst slot {} {:.2e} ({} ops, {compile_s:.1} s incl. compile)",
-            worst.1, worst.0, gpu.generated.ops
-        );
-        if tr > 1e-3 || rot > 1e-3 {
-            bad.push(format!("{ac}: translational {tr:.2e}, rotational {rot:.2e}"));
-        }
+    let bad: Vec<String> = common::AIRCRAFT.iter().filter_map(|ac| one_frame_errors(&ctx, &ic(ac), 0.01)).collect();
+    assert!(bad.is_empty(), "{bad:#?}");
+}
+
+/// The piston engine and propeller kernel (fixed pitch: c172p; constant speed on two
+/// engines: c310), one frame of perturbed lanes at a condition each can fly. The propulsion
+/// moments agree within 1e-5; the rotational floor is 0.05 rad/s², not the jets' 0.01: the
+/// aerodynamic pitching moment differs by f32 rounding (about 1e-6 of q̄Sc̄ on every
+/// aircraft: 0.02 lbf·ft on the c172p, 2.7 on the global5000), which a light aircraft's
+/// small inertia turns into 1.5e-5 rad/s², 1.5e-3 of the 0.01 floor.
+#[test]
+fn one_frame_of_propeller_aircraft() {
+    let Some(ctx) = gpu_support::context_or_skip("one_frame_of_propeller_aircraft") else { return };
+    if common::jsbsim_root_or_skip("one_frame_of_propeller_aircraft").is_none() {
+        return;
     }
+    let bad: Vec<String> =
+        [ic_at("c172p", 2000.0, 0.141), ic_at("c310", 4000.0, 0.15)].iter().filter_map(|ic| one_frame_errors(&ctx, ic, 0.05)).collect();
     assert!(bad.is_empty(), "{bad:#?}");
 }
 
 const FTMA: &str = env!("CARGO_BIN_EXE_ftma");
 
-fn fly_cli(backend: &str, out: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let controls = common::golden("f16", "controls.csv");
+/// `ftma fly` of a golden case (its aircraft, condition and controls) on `backend`.
+fn fly_cli(case: (&str, &str, f32, f32), backend: &str, out: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let (dir, aircraft, alt, mach) = case;
+    let controls = common::golden(dir, "controls.csv");
+    let (alt, mach) = (alt.to_string(), mach.to_string());
     let o = std::process::Command::new(FTMA)
-        .args(["fly", "--aircraft", "f16", "--duration", "30", "--controls", controls.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .args([
+            "fly",
+            "--aircraft",
+            aircraft,
+            "--altitude-ft",
+            &alt,
+            "--mach",
+            &mach,
+            "--duration",
+            "30",
+            "--controls",
+            controls.to_str().unwrap(),
+        ])
+        .args(["--out", out.to_str().unwrap()])
         .args(["--backend", backend, "--adapter", &std::env::var("FTMA_TEST_ADAPTER").unwrap_or_else(|_| "llvmpipe".into())])
         .output()
         .unwrap();
@@ -135,17 +179,20 @@ fn fly_gpu_matches_fly_cpu_over_30_s() {
     }
     let dir = std::env::temp_dir().join(format!("ftma-gpu-fly-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let (hc, cpu) = fly_cli("cpu", &dir.join("cpu.csv"));
-    let (hg, gpu) = fly_cli("gpu", &dir.join("gpu.csv"));
-    assert_eq!(hc, hg);
-    assert_eq!(cpu.len(), gpu.len());
     let mut bad = vec![];
-    for (prop, tol) in common::FLY_TOL {
-        let k = hc.iter().position(|h| h == prop).unwrap_or_else(|| panic!("{prop} not recorded"));
-        let d = cpu.iter().zip(&gpu).map(|(a, b)| (a[k] - b[k]).abs()).fold(0.0, f64::max);
-        eprintln!("fly f16 30 s, GPU vs CPU: max |Δ {prop}| = {d:.3e} (tolerance {tol})");
-        if d > *tol {
-            bad.push(format!("{prop}: {d}"));
+    // The F-16 (turbine) and the c172p (piston engine and propeller), golden controls.
+    for case in [("f16", "f16", 8000.0, 0.6), ("c172p-2000", "c172p", 2000.0, 0.141)] {
+        let (hc, cpu) = fly_cli(case, "cpu", &dir.join(format!("{}-cpu.csv", case.0)));
+        let (hg, gpu) = fly_cli(case, "gpu", &dir.join(format!("{}-gpu.csv", case.0)));
+        assert_eq!(hc, hg);
+        assert_eq!(cpu.len(), gpu.len());
+        for (prop, tol) in common::FLY_TOL {
+            let k = hc.iter().position(|h| h == prop).unwrap_or_else(|| panic!("{prop} not recorded"));
+            let d = cpu.iter().zip(&gpu).map(|(a, b)| (a[k] - b[k]).abs()).fold(0.0, f64::max);
+            eprintln!("fly {} 30 s, GPU vs CPU: max |Δ {prop}| = {d:.3e} (tolerance {tol})", case.0);
+            if d > *tol {
+                bad.push(format!("{}: {prop}: {d}", case.0));
+            }
         }
     }
     assert!(bad.is_empty(), "{bad:?}");

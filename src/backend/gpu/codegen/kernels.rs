@@ -9,7 +9,7 @@ use crate::fdm::ir::Frame;
 use std::fmt::Write;
 
 impl Gen<'_> {
-    fn v3(v: [f64; 3]) -> String {
+    pub(super) fn v3(v: [f64; 3]) -> String {
         format!("vec3<f32>({}, {}, {})", lit(v[0] as f32), lit(v[1] as f32), lit(v[2] as f32))
     }
 
@@ -121,8 +121,8 @@ impl Gen<'_> {
             );
         }
         s.push_str("\nfn throttle_copy() {\n");
-        for e in &m.engines {
-            let _ = writeln!(s, "    put({}u, g({}u));", e.slots.throttle_pos, e.slots.throttle_cmd);
+        for (cmd, pos) in m.engine_command_pairs() {
+            let _ = writeln!(s, "    put({pos}u, g({cmd}u));");
         }
         s.push_str("}\n\nfn apply_throttles(d: f32) {\n");
         for e in &m.engines {
@@ -174,8 +174,15 @@ impl Gen<'_> {
             let _ = writeln!(s, "    put({}u, g({}u) + burn);\n}}\n", sl.fuel_used, sl.fuel_used);
         }
         s.push_str("fn propulsion(dt: f32, trim: bool) {\n    let cg = g3(B_CG_X, B_CG_Y, B_CG_Z);\n    var f = vec3<f32>(0.0);\n    var mo = vec3<f32>(0.0);\n");
+        let mut drives = String::new();
         for (k, e) in m.engines.iter().enumerate() {
             let sl = &e.slots;
+            if e.thruster.propeller.is_some() {
+                let power = if e.turbine().is_some() { format!("turbine(ENGINE_{k}, dt, trim)") } else { "0.0".to_string() };
+                let _ = writeln!(s, "    {{ let pf = prop_drive_{k}(dt, {power}); f += pf.f; mo += pf.m; if !trim && dt > 0.0 {{ consume_fuel_{k}(dt); }} }}");
+                drives.push_str(&self.prop_drive(k, e));
+                continue;
+            }
             let _ = writeln!(
                 s,
                 "    {{ let thrust = turbine(ENGINE_{k}, dt, trim) * cos(g({}u)); let sp = sin(g({}u)); let cp = cos(g({}u)); let sy = sin(g({}u)); let cy = cos(g({}u)); let fe = vec3<f32>(thrust * cp * cy, thrust * cp * sy, -thrust * sp); let r = structural_to_body({}, cg); let me = crossv(r, fe); f += fe; mo += me; if !trim && dt > 0.0 {{ consume_fuel_{k}(dt); }} }}",
@@ -188,6 +195,7 @@ impl Gen<'_> {
             );
         }
         s.push_str("    put(B_FBX_PROP, f.x);\n    put(B_FBY_PROP, f.y);\n    put(B_FBZ_PROP, f.z);\n    put(B_L_PROP, mo.x);\n    put(B_M_PROP, mo.y);\n    put(B_N_PROP, mo.z);\n}\n\n");
+        s.push_str(&drives);
         self.out.push_str(&s);
     }
 

@@ -17,6 +17,7 @@ mod kernels;
 mod literals;
 mod ops;
 mod prelude;
+mod propellers;
 pub mod registers;
 mod task;
 
@@ -41,6 +42,7 @@ pub const FIXED: &[(&str, &str)] = &[
     ("aux.wgsl", include_str!("../../../../shaders/aux.wgsl")),
     ("mass.wgsl", include_str!("../../../../shaders/mass.wgsl")),
     ("turbine.wgsl", include_str!("../../../../shaders/turbine.wgsl")),
+    ("propeller.wgsl", include_str!("../../../../shaders/propeller.wgsl")),
     ("forces.wgsl", include_str!("../../../../shaders/forces.wgsl")),
     ("tables.wgsl", include_str!("../../../../shaders/tables.wgsl")),
     ("ops.wgsl", include_str!("../../../../shaders/ops.wgsl")),
@@ -157,12 +159,6 @@ fn record_row(out: &mut String, o: &KernelOptions) {
 
 /// Generates the whole shader for `model` and `task`, by the generator `o` names.
 pub fn generate(model: &Model, task: &TaskSpec, o: &KernelOptions) -> Result<Generated, Error> {
-    if let Some(e) = model.engines.iter().find(|e| !e.is_direct_turbine()) {
-        return Err(Error::Gpu(format!(
-            "{}: engine '{}' is a piston engine with a propeller, which the GPU kernels do not fly yet; use --backend cpu",
-            model.name, e.name
-        )));
-    }
     let mut gen = Gen { m: model, out: String::new(), data: Vec::new(), ops: 0, axis_off: Vec::new() };
     prelude::fixed_prelude(&mut gen.out);
     prelude::model_prelude(&mut gen.out, model);
