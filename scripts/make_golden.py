@@ -33,6 +33,9 @@ OWN = [
 # controls: c172p level at the altitude and 90 kt calibrated of its reset01.xml (Mach 0.141).
 AT = [
     ("c172p-2000", "c172p", "2000", "0.141"),
+    # A twin turboprop at its stated cruise (docs/aircraft-support.md): the throttle step on
+    # engine 0 alone.
+    ("DHC6-10000", "DHC6", "10000", "0.25"),
 ]
 # Cases with their own controls: (golden dir, aircraft, ft, Mach, rows (t, elevator, throttle of
 # engine 0)). global5000-asym: engine 0 to 0.95 from the trim, elevator -0.03 at 15 s (the

@@ -194,6 +194,17 @@ fn asin_(x: f32) -> f32 {
     return atan2(x, sqrt((1.0 - x) * (1.0 + x)));
 }
 
+// atan2 with C's (and Rust's) values at the origin, which WGSL leaves undefined: ±0 for
+// x = +0, ±π for x = −0, the sign of y's zero.
+fn atan2_(y: f32, x: f32) -> f32 {
+    if y == 0.0 && x == 0.0 {
+        let s = select(1.0, -1.0, (bitcast<u32>(y) & 0x80000000u) != 0u);
+        let negative_x = (bitcast<u32>(x) & 0x80000000u) != 0u;
+        return select(0.0, 3.14159265358979, negative_x) * s;
+    }
+    return atan2(y, x);
+}
+
 fn acos_(x: f32) -> f32 {
     if abs(x) > 1.0 {
         return P.nan;

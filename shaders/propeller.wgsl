@@ -58,3 +58,14 @@ fn induced_velocity(vel: f32, thrust: f32, rho: f32, area: f32) -> f32 {
     }
     return 0.5 * (-vel - sqrt(-s));
 }
+
+// JSBSim's exponential seek toward `goal` with time constants (s) up and down (FGTurboProp).
+fn exp_seek(v: f32, goal: f32, accel_tau: f32, decel_tau: f32, dt: f32) -> f32 {
+    if v > goal {
+        return (v - goal) * exp(-dt / decel_tau) + goal;
+    }
+    if v < goal {
+        return (goal - v) * (1.0 - exp(-dt / accel_tau)) + v;
+    }
+    return v;
+}

@@ -139,6 +139,10 @@ pub fn set_running(batch: &mut Batch) {
                 let pr = e.thruster.propeller.as_ref().expect("the loader gives a piston engine a propeller");
                 batch.for_each_lane(|l| crate::fdm::prop_drive::init_running(l, e, p, pr));
             }
+            EngineKind::Turboprop(t) => {
+                let pr = e.thruster.propeller.as_ref().expect("the loader gives a turboprop a propeller");
+                batch.for_each_lane(|l| crate::fdm::prop_drive::init_running_turboprop(l, e, t, pr));
+            }
         }
     }
 }

@@ -25,3 +25,4 @@ pub mod start;
 pub mod state_copy;
 pub mod trim;
 pub mod turbine;
+pub mod turboprop;

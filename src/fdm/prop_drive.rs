@@ -1,14 +1,16 @@
-//! A propeller driven by a piston engine (or a turbine's output) on one lane: the lane's slots read into
-//! [`crate::fdm::piston`] and [`crate::fdm::propeller`], one frame run, the state and the
+//! A propeller driven by a piston engine, a turboprop (or a turbine's output) on one lane:
+//! the lane's slots read into [`crate::fdm::piston`], [`crate::fdm::turboprop`] and
+//! [`crate::fdm::propeller`], one frame run, the state and the
 //! properties written back; JSBSim's GetSteadyState (engine and propeller marched in 0.5 s
 //! steps until the thrust holds to 1e-4 lbf for 120 steps, at most 6,000) and InitRunning.
 
-use crate::fdm::ir::{Engine, Piston, Propeller};
+use crate::fdm::ir::{Engine, Piston, Propeller, Turboprop};
 use crate::fdm::lane::Lane;
 use crate::fdm::mass::structural_to_body;
 use crate::fdm::piston::{piston, PistonInputs, PistonState, HP_TO_FTLBS, INHG_TO_PA, PSF_TO_PA};
 use crate::fdm::propeller::{propeller, thruster_transform, PropInputs, PropOutputs, PropState};
 use crate::fdm::props::b;
+use crate::fdm::turboprop::{turboprop, TurbopropInputs, TurbopropState};
 use glam::{DVec3, Vec3};
 
 /// GetSteadyState's time step (s), its thrust tolerance (lbf), and its step counts.
@@ -25,22 +27,70 @@ struct Drive {
     piston: PistonState,
     prop: PropState,
     inputs: PistonInputs,
+    turboprop: Option<(TurbopropState, TurbopropInputs)>,
     air: PropInputs,
 }
 
-/// What turns the propeller: a piston engine, or a turbine's output (JSBSim hands a
-/// turbine's thrust value to its thruster, which a propeller reads as ft·lbf/s).
+/// What turns the propeller: a piston engine, a turboprop, or a turbine's output (JSBSim
+/// hands a turbine's thrust value to its thruster, which a propeller reads as ft·lbf/s).
 #[derive(Clone, Copy)]
 pub enum Power<'a> {
     Piston(&'a Piston),
+    Turboprop(&'a Turboprop),
     Turbine(f64),
+}
+
+fn read_turboprop(l: &Lane, e: &Engine, t: &Turboprop, pr: &Propeller) -> (TurbopropState, TurbopropInputs) {
+    let s = &e.slots;
+    let st = TurbopropState {
+        phase: l.g(t.s.phase) as f64,
+        n1: l.g(s.n1) as f64,
+        running: l.g(s.running) != 0.0,
+        cutoff: l.g(t.s.cutoff) != 0.0,
+        starter: l.g(s.starter) != 0.0,
+        start_time: l.g(t.s.start_time) as f64,
+        old_throttle: l.g(t.s.old_throttle) as f64,
+        ielu_intervent: l.g(t.s.ielu_intervent) != 0.0,
+        fuel_flow_pph: l.g(s.fuel_flow_pph) as f64,
+        combustion_efficiency: l.g(t.s.combustion_efficiency) as f64,
+    };
+    let inputs = TurbopropInputs {
+        throttle: l.g(s.throttle_pos) as f64,
+        reversed: l.g(t.s.reversed) != 0.0,
+        starved: l.g(s.starved) != 0.0,
+        qbar: l.g(b::QBAR) as f64,
+        rpm: l.g(pr.s.rpm) as f64 * pr.p.gear_ratio,
+        power_vc: l.g(t.p.power_vc) as f64,
+        torque: l.g(pr.s.torque) as f64,
+    };
+    (st, inputs)
+}
+
+fn write_turboprop(l: &mut Lane, e: &Engine, t: &Turboprop, st: &TurbopropState) {
+    let s = &e.slots;
+    l.s(t.s.phase, st.phase as f32);
+    l.s(s.n1, st.n1 as f32);
+    l.s(s.running, if st.running { 1.0 } else { 0.0 });
+    l.s(t.s.cutoff, if st.cutoff { 1.0 } else { 0.0 });
+    l.s(s.starter, if st.starter { 1.0 } else { 0.0 });
+    l.s(t.s.start_time, st.start_time as f32);
+    l.s(t.s.old_throttle, st.old_throttle as f32);
+    l.s(t.s.ielu_intervent, if st.ielu_intervent { 1.0 } else { 0.0 });
+    l.s(s.fuel_flow_pph, st.fuel_flow_pph as f32);
+    l.s(s.fuel_flow_pps, (st.fuel_flow_pph / 3600.0) as f32);
+    l.s(t.s.combustion_efficiency, st.combustion_efficiency as f32);
 }
 
 fn read(l: &Lane, e: &Engine, power: Power, pr: &Propeller) -> Drive {
     let (tmap, mixture, magnetos, starter_gain) = match power {
         Power::Piston(p) => (l.g(p.s.tmap) as f64, l.g(p.s.mixture_pos) as f64, l.g(p.s.magnetos) as f64, l.g(p.s.starter_gain) as f64),
-        Power::Turbine(_) => (0.0, 0.0, 0.0, 0.0),
+        Power::Turboprop(_) | Power::Turbine(_) => (0.0, 0.0, 0.0, 0.0),
     };
+    let turboprop = match power {
+        Power::Turboprop(t) => Some(read_turboprop(l, e, t, pr)),
+        _ => None,
+    };
+    let reversed = turboprop.as_ref().is_some_and(|(_, i)| i.reversed);
     let s = &e.slots;
     let loc = e.thruster.location;
     let cg = l.v3([b::CG_X, b::CG_Y, b::CG_Z]);
@@ -61,6 +111,7 @@ fn read(l: &Lane, e: &Engine, power: Power, pr: &Propeller) -> Drive {
             rpm: prop.rpm * pr.p.gear_ratio,
         },
         prop,
+        turboprop,
         air: PropInputs {
             aero_uvw: v3(l, [b::U_AERO, b::V_AERO, b::W_AERO]),
             aero_pqr: v3(l, [b::P_AERO, b::Q_AERO, b::R_AERO]),
@@ -71,6 +122,8 @@ fn read(l: &Lane, e: &Engine, power: Power, pr: &Propeller) -> Drive {
             transform: thruster_transform(pr.p.roll, l.g(s.pitch_angle) as f64, l.g(s.yaw_angle) as f64),
             advance: l.g(pr.s.advance_pos) as f64,
             feathered: l.g(pr.s.feather_pos) != 0.0,
+            reversed,
+            reverse_coef: if reversed { l.g(e.slots.throttle_pos) as f64 } else { 0.0 },
         },
     }
 }
@@ -88,9 +141,22 @@ fn step(d: &mut Drive, power: Power, pr: &Propeller, dt: f64) -> (f64, f64, Prop
             }
             (out.hp, out.map_pa, shaft)
         }
+        Power::Turboprop(t) => {
+            let (st, i) = d.turboprop.as_mut().expect("read with the turboprop");
+            i.rpm = d.prop.rpm * pr.p.gear_ratio;
+            let hp = turboprop(&t.p, st, i, dt);
+            let mut shaft = hp * HP_TO_FTLBS;
+            if i.rpm <= 0.1 {
+                shaft = shaft.max(0.0);
+            }
+            (hp, 0.0, shaft)
+        }
         Power::Turbine(v) => (0.0, 0.0, v),
     };
     let prop = propeller(&pr.p, &mut d.prop, &d.air, shaft, dt);
+    if let Some((_, i)) = d.turboprop.as_mut() {
+        i.torque = prop.torque;
+    }
     (hp, map_pa, prop)
 }
 
@@ -100,6 +166,9 @@ fn write_state(l: &mut Lane, e: &Engine, power: Power, pr: &Propeller, d: &Drive
         l.s(e.slots.running, if d.piston.running { 1.0 } else { 0.0 });
         l.s(e.slots.fuel_flow_pph, (d.piston.fuel_flow_lbs * 3600.0) as f32);
         l.s(e.slots.fuel_flow_pps, d.piston.fuel_flow_lbs as f32);
+    }
+    if let (Power::Turboprop(t), Some((st, _))) = (power, &d.turboprop) {
+        write_turboprop(l, e, t, st);
     }
     l.s(pr.s.rpm, d.prop.rpm as f32);
     l.s(pr.s.engine_rpm, (d.prop.rpm * pr.p.gear_ratio) as f32);
@@ -112,10 +181,14 @@ pub fn prop_frame(l: &mut Lane, e: &Engine, power: Power, pr: &Propeller, dt: f6
     let mut d = read(l, e, power, pr);
     let (hp, map_pa, out) = step(&mut d, power, pr, dt);
     write_state(l, e, power, pr, &d);
-    if let Power::Piston(p) = power {
-        l.s(p.s.power_hp, hp as f32);
-        l.s(p.s.map_pa, map_pa as f32);
-        l.s(p.s.map_inhg, (map_pa / INHG_TO_PA) as f32);
+    match power {
+        Power::Piston(p) => {
+            l.s(p.s.power_hp, hp as f32);
+            l.s(p.s.map_pa, map_pa as f32);
+            l.s(p.s.map_inhg, (map_pa / INHG_TO_PA) as f32);
+        }
+        Power::Turboprop(t) => l.s(t.s.power_hp, hp as f32),
+        Power::Turbine(_) => {}
     }
     l.s(e.slots.thrust, out.thrust as f32);
     l.s(pr.s.advance_ratio, out.advance_ratio as f32);
@@ -140,6 +213,9 @@ fn march_to_steady_state(l: &mut Lane, e: &Engine, power: Power, pr: &Propeller,
     if let Some((throttle, mixture)) = controls {
         d.inputs.throttle = throttle;
         d.inputs.mixture = mixture;
+        if let Some((_, i)) = d.turboprop.as_mut() {
+            i.throttle = throttle;
+        }
     }
     let (mut last, mut steady_count) = (0.0f64, 0u32);
     for _ in 0..STEADY_MAX {
@@ -167,4 +243,15 @@ pub fn init_running(l: &mut Lane, e: &Engine, p: &Piston, pr: &Propeller) {
     l.s(e.slots.running, 1.0);
     let mixture = l.g(b::DELTA_ATM) as f64 * 1.3;
     march_to_steady_state(l, e, Power::Piston(p), pr, Some((1.0, mixture)));
+}
+
+/// JSBSim's InitRunning for a turboprop: fuel on, running, one frame at dt = 0 (its trim
+/// phase), then its steady state at full throttle (the propulsion model's input only).
+pub fn init_running_turboprop(l: &mut Lane, e: &Engine, t: &Turboprop, pr: &Propeller) {
+    l.s(t.s.cutoff, 0.0);
+    l.s(e.slots.running, 1.0);
+    let (mut st, i) = read_turboprop(l, e, t, pr);
+    turboprop(&t.p, &mut st, &TurbopropInputs { throttle: 1.0, ..i }, 0.0);
+    write_turboprop(l, e, t, &st);
+    march_to_steady_state(l, e, Power::Turboprop(t), pr, Some((1.0, 0.0)));
 }

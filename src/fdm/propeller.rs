@@ -33,6 +33,9 @@ pub struct PropInputs {
     /// The governor's setting (fcs/advance-pos-norm) and feathering.
     pub advance: f64,
     pub feathered: bool,
+    /// Reversed (a turboprop's reverser), and then the reverse coefficient (its throttle).
+    pub reversed: bool,
+    pub reverse_coef: f64,
 }
 
 /// What the propeller gives out this frame.
@@ -87,12 +90,21 @@ pub fn propeller(p: &PropellerParams, st: &mut PropState, i: &PropInputs, engine
         p.c_power.value(j, 0.0)
     } else {
         if p.constant_speed {
-            if !i.feathered {
+            if !i.feathered && !i.reversed {
                 let rpm_req = p.min_rpm + (p.max_rpm - p.min_rpm) * i.advance;
                 if st.rpm > 200.0 {
                     st.pitch -= (rpm_req - st.rpm) * dt;
                 }
                 st.pitch = st.pitch.clamp(p.min_pitch, p.max_pitch);
+            } else if !i.feathered {
+                let pitch_req = p.min_pitch - (p.min_pitch - p.reverse_pitch) * i.reverse_coef;
+                if st.rpm > 200.0 {
+                    st.pitch += (pitch_req - st.pitch) / 200.0;
+                }
+                if st.rpm > p.max_rpm {
+                    st.pitch += (p.max_rpm - st.rpm) / 50.0;
+                    st.pitch = st.pitch.clamp(p.reverse_pitch, p.max_pitch);
+                }
             } else {
                 st.pitch += (p.max_pitch - st.pitch) / 300.0;
             }
@@ -186,6 +198,8 @@ mod tests {
             transform: thruster_transform(0.0, 0.0, 0.0),
             advance: 0.0,
             feathered: false,
+            reversed: false,
+            reverse_coef: 0.0,
         }
     }
 

@@ -33,7 +33,10 @@ pub fn propulsion(l: &mut Lane, m: &Model, dt: f32, trim: bool, steady: bool) {
                 drive_propeller(l, e, prop_drive::Power::Turbine(value as f64), prop, steady, dt, cg)
             }
             (EngineKind::Piston(p), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Piston(p), prop, steady, dt, cg),
-            (EngineKind::Piston(_), None) => unreachable!("the loader gives a piston engine a propeller"),
+            (EngineKind::Turboprop(t), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Turboprop(t), prop, steady, dt, cg),
+            (EngineKind::Piston(_) | EngineKind::Turboprop(_), None) => {
+                unreachable!("the loader gives a piston or turboprop engine a propeller")
+            }
         };
         f += fe;
         mo += me;

@@ -94,6 +94,12 @@ pub fn copy_state(batch: &mut Batch, inst: usize, now: &Frame, prev: &Frame, pre
     for e in &model.engines {
         batch.set(e.slots.running, inst, 1.0);
         batch.set(e.slots.spooled, inst, 1.0);
+        // A mid-flight turboprop is past its trim phase, running on fuel (JSBSim does not
+        // expose the phase).
+        if let crate::fdm::ir::EngineKind::Turboprop(t) = &e.kind {
+            batch.set(t.s.phase, inst, crate::fdm::turboprop::RUN as f32);
+            batch.set(t.s.cutoff, inst, 0.0);
+        }
         let pps_name = &model.slots[e.slots.fuel_flow_pps as usize].name;
         if let Some(pps) = now.get(pps_name) {
             batch.set(e.slots.fuel_flow_pph, inst, (*pps * 3600.0) as f32);

@@ -21,6 +21,9 @@ pub const CASES: &[(&str, &str, f32, f32)] = &[
     ("global5000-asym", "global5000", 8000.0, 0.6),
     // A piston engine and fixed-pitch propeller, level at its reset01.xml altitude and 90 kt.
     ("c172p-2000", "c172p", 2000.0, 0.141),
+    // Two turboprops (PT6A-27) and constant-speed propellers at the survey's stated cruise;
+    // engine 0's throttle steps alone.
+    ("DHC6-10000", "DHC6", 10000.0, 0.25),
     ("x31a-8000", "configs/aircraft/x31a/x31a.xml", 8000.0, 0.6),
     ("x31a-10000", "configs/aircraft/x31a/x31a.xml", 10000.0, 0.65),
     ("f106-8000", "configs/aircraft/f106/f106.xml", 8000.0, 0.6),

@@ -2,7 +2,7 @@
 //! balance (point masses), tanks, turbine engines with their thrusters, external forces and
 //! the reference geometry. The kernels of `src/fdm` (and their WGSL twins) read these.
 
-use super::engines::{Piston, Propeller};
+use super::engines::{Piston, Propeller, Turboprop};
 use super::slot::Slot;
 
 /// The frame an aerodynamic axis or external force is expressed in.
@@ -162,6 +162,7 @@ pub struct Thruster {
 pub enum EngineKind {
     Turbine(TurbineParams),
     Piston(Piston),
+    Turboprop(Turboprop),
 }
 
 /// An engine with its thruster and feed tanks.
@@ -208,7 +209,7 @@ impl Engine {
     pub fn turbine(&self) -> Option<&TurbineParams> {
         match &self.kind {
             EngineKind::Turbine(t) => Some(t),
-            EngineKind::Piston(_) => None,
+            EngineKind::Piston(_) | EngineKind::Turboprop(_) => None,
         }
     }
 

@@ -120,6 +120,60 @@ pub struct Piston {
     pub s: PistonSlots,
 }
 
+/// A `<turboprop_engine>` (JSBSim FGTurboProp); defaults are JSBSim's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TurbopropParams {
+    /// N1 at idle and maximum (%; defaults 30, 100).
+    pub idle_n1: f64,
+    pub max_n1: f64,
+    /// Power limit (hp).
+    pub max_power: f64,
+    /// Power-specific fuel consumption (lbs/hr/hp).
+    pub psfc: f64,
+    /// N1's time constant toward idle (s; default 1).
+    pub idle_max_delay: f64,
+    /// Starting time limit (s; 0 or less: none) and the starter's N1 (%).
+    pub max_starting_time: f64,
+    pub starter_n1: f64,
+    /// The limiter's torque (lbf·ft; 0 or less: no limiter).
+    pub ielu_max_torque: f64,
+    /// Throttle fraction that ends the beta range, and the reverse power fraction.
+    pub beta_range_end: f64,
+    pub reverse_max_power: f64,
+    /// Power (hp) against engine rpm (rows) and N1 (columns).
+    pub power_rpm_n1: KernelTable,
+    /// Combustion efficiency against N1 (the file's or JSBSim's default).
+    pub combustion_efficiency: KernelTable,
+    /// The EnginePowerVC function's slot (a power factor).
+    pub power_vc: Slot,
+}
+
+/// A turboprop's state and property slots.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TurbopropSlots {
+    /// Phase: 0 off, 1 run, 2 spin-up, 3 start, 4 trim.
+    pub phase: Slot,
+    /// Fuel cut off (JSBSim's default: true until started).
+    pub cutoff: Slot,
+    /// propulsion/engine[i]/reverser.
+    pub reversed: Slot,
+    /// propulsion/engine[i]/power-hp.
+    pub power_hp: Slot,
+    pub start_time: Slot,
+    /// The limiter's last throttle and whether it intervenes (ielu_intervent).
+    pub old_throttle: Slot,
+    pub ielu_intervent: Slot,
+    /// propulsion/engine[i]/combustion_efficiency.
+    pub combustion_efficiency: Slot,
+}
+
+/// A turboprop compiled.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Turboprop {
+    pub p: TurbopropParams,
+    pub s: TurbopropSlots,
+}
+
 /// A `<propeller>` thruster (JSBSim FGPropeller); defaults are JSBSim's.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PropellerParams {

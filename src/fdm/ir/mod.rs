@@ -163,6 +163,20 @@ impl Model {
                 let s = &p.s;
                 v.extend([s.map_pa, s.map_inhg, s.tmap, s.power_hp, s.magnetos, s.mixture_cmd, s.mixture_pos, s.starter_gain]);
             }
+            if let EngineKind::Turboprop(t) = &e.kind {
+                let s = &t.s;
+                v.extend([
+                    s.phase,
+                    s.cutoff,
+                    s.reversed,
+                    s.power_hp,
+                    s.start_time,
+                    s.old_throttle,
+                    s.ielu_intervent,
+                    s.combustion_efficiency,
+                    t.p.power_vc,
+                ]);
+            }
             if let Some(p) = &e.thruster.propeller {
                 let s = &p.s;
                 v.extend([

@@ -45,6 +45,8 @@ pub struct TankAst {
     pub contents: f64,
     pub unusable: f64,
     pub priority: u32,
+    /// Fuel density (lbs/gal; JSBSim's default 6.6), from `<density>`.
+    pub density: f64,
 }
 
 /// Numbers of a `<turbine_engine>` file (JSBSim defaults where absent).
@@ -63,6 +65,7 @@ pub struct TurbineAst {
 pub enum EngineFileAst {
     Turbine(Box<TurbineAst>),
     Piston(super::engine_files::PistonAst),
+    Turboprop(super::engine_files::TurbopropAst),
 }
 
 impl EngineFileAst {
@@ -71,6 +74,7 @@ impl EngineFileAst {
         match self {
             EngineFileAst::Turbine(t) => &t.name,
             EngineFileAst::Piston(p) => &p.name,
+            EngineFileAst::Turboprop(t) => &t.name,
         }
     }
 
@@ -79,6 +83,7 @@ impl EngineFileAst {
         match self {
             EngineFileAst::Turbine(t) => &t.functions,
             EngineFileAst::Piston(p) => &p.functions,
+            EngineFileAst::Turboprop(t) => &t.functions,
         }
     }
 }
@@ -275,6 +280,14 @@ pub fn parse_tank(c: &mut Ctx, e: roxmltree::Node) -> TankAst {
     let contents = xml::child_number(c, e, "contents", "LBS", "LBS").unwrap_or(0.0);
     let unusable = xml::child_number(c, e, "unusable", "LBS", "LBS").unwrap_or(0.0);
     let priority = xml::child(e, "priority").and_then(|p| xml::parse_number(&xml::text(p))).map(|p| p as u32).unwrap_or(1);
+    let density = match xml::child(e, "density") {
+        Some(d) if d.attribute("unit").is_none_or(|u| u.eq_ignore_ascii_case("LBS/GAL")) => xml::parse_number(&xml::text(d)).unwrap_or(6.6),
+        Some(d) => {
+            c.err(d, format!("unit '{}' on <density>: give LBS/GAL", d.attribute("unit").unwrap_or("")));
+            6.6
+        }
+        None => 6.6,
+    };
     let location = xml::child(e, "location").map(|l| xml::triple(c, l, ["x", "y", "z"], "IN", "IN")).unwrap_or([0.0; 3]);
     // JSBSim refuses contents above the capacity (swapped, it guesses).
     if capacity < 0.0 {
@@ -285,7 +298,7 @@ pub fn parse_tank(c: &mut Ctx, e: roxmltree::Node) -> TankAst {
     } else if contents > capacity.max(0.0) {
         c.err(e, format!("contents {contents} lbs exceed the capacity {capacity} lbs (swapped?)"));
     }
-    TankAst { location, capacity, contents: contents.min(capacity.max(contents)), unusable, priority }
+    TankAst { location, capacity, contents: contents.min(capacity.max(contents)), unusable, priority, density }
 }
 
 /// Element names a turbine file may hold as numbers.

@@ -1,5 +1,5 @@
-//! The piston engine (`<piston_engine>`) and propeller (`<propeller>`) files parsed into
-//! plain numbers and tables, each number converted to the unit JSBSim reads it in; anything
+//! The piston engine (`<piston_engine>`), turboprop (`<turboprop_engine>`) and propeller
+//! (`<propeller>`) files parsed into plain numbers and tables, each number converted to the unit JSBSim reads it in; anything
 //! not modelled (supercharging, unknown tables or elements) is an issue naming its element.
 
 use super::function::{self, FunctionAst};
@@ -16,6 +16,42 @@ pub struct PistonAst {
     pub functions: Vec<FunctionAst>,
     pub loc: Loc,
 }
+
+/// A `<turboprop_engine>` as read: numbers in JSBSim's units (see [`TURBOPROP_NUMBERS`]),
+/// its tables, and its functions (EnginePowerVC among them, named
+/// `propulsion/engine[i]/EnginePowerVC`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TurbopropAst {
+    pub name: String,
+    pub numbers: BTreeMap<String, f64>,
+    /// EnginePowerRPM_N1: power (hp) against engine rpm (rows) and N1 (columns).
+    pub power_rpm_n1: Option<PropTableAst>,
+    /// CombustionEfficiency_N1, when the file gives it.
+    pub combustion_efficiency: Option<(Vec<f64>, Vec<f64>)>,
+    pub functions: Vec<FunctionAst>,
+    pub loc: Loc,
+}
+
+/// Turboprop numbers (element, the unit JSBSim reads).
+pub const TURBOPROP_NUMBERS: &[(&str, Option<&str>)] = &[
+    ("milthrust", Some("LBS")),
+    ("idlen1", None),
+    ("maxn1", None),
+    ("idlen2", None),
+    ("maxn2", None),
+    ("maxpower", Some("HP")),
+    ("psfc", Some("LBS/HR/HP")),
+    ("n1idle_max_delay", None),
+    ("maxstartingtime", None),
+    ("startern1", None),
+    ("ielumaxtorque", Some("FT*LB")),
+    ("itt_delay", None),
+    ("betarangeend", None),
+    ("reversemaxpower", None),
+    ("maxthrottle", None),
+    ("minthrottle", None),
+    ("idlefuelflow", None),
+];
 
 /// A `<propeller>` as read.
 #[derive(Debug, Clone, PartialEq)]
@@ -51,13 +87,13 @@ pub const PISTON_NUMBERS: &[(&str, Option<&str>)] = &[
     ("maxrpm", None),
     ("maxthrottle", None),
     ("minthrottle", None),
-    ("bsfc", None),
+    ("bsfc", Some("LBS/HP*HR")),
     ("volumetric-efficiency", None),
     ("compression-ratio", None),
     ("bore", Some("IN")),
     ("stroke", Some("IN")),
     ("cylinders", None),
-    ("cylinder-head-mass", None),
+    ("cylinder-head-mass", Some("KG")),
     ("air-intake-impedance-factor", None),
     ("ram-air-factor", None),
     ("cooling-factor", None),
@@ -171,6 +207,70 @@ pub fn parse_piston(c: &mut Ctx, n: roxmltree::Node, index: usize) -> PistonAst 
         }
     }
     p
+}
+
+/// Parses a `<turboprop_engine>` root for engine number `index`.
+pub fn parse_turboprop(c: &mut Ctx, n: roxmltree::Node, index: usize) -> TurbopropAst {
+    let mut t = TurbopropAst {
+        name: n.attribute("name").unwrap_or("").to_string(),
+        numbers: BTreeMap::new(),
+        power_rpm_n1: None,
+        combustion_efficiency: None,
+        functions: Vec::new(),
+        loc: c.loc(n),
+    };
+    let prefix = if index == 0 { "propulsion/engine".to_string() } else { format!("propulsion/engine[{index}]") };
+    for e in xml::elements(n) {
+        let tag = e.tag_name().name();
+        if let Some((_, target)) = TURBOPROP_NUMBERS.iter().find(|(t, _)| *t == tag) {
+            if let Some(v) = number(c, e, *target) {
+                t.numbers.insert(tag.to_string(), v);
+            }
+            continue;
+        }
+        match tag {
+            "table" => match e.attribute("name").unwrap_or("") {
+                "EnginePowerRPM_N1" => t.power_rpm_n1 = prop_table(c, e),
+                "CombustionEfficiency_N1" => t.combustion_efficiency = table_1d(c, e),
+                // Inter-turbine temperature feeds nothing else in JSBSim; not modelled.
+                "ITT_N1" => {}
+                // The deprecated form: a table of properties outside a <function>.
+                "EnginePowerVC" => {
+                    if let Some(table) = function::parse_table(c, e, Some(index)) {
+                        t.functions.push(FunctionAst {
+                            name: Some(format!("{prefix}/EnginePowerVC")),
+                            expr: function::Expr::Table(Box::new(table)),
+                            loc: c.loc(e),
+                        });
+                    }
+                }
+                other => c.err(
+                    e,
+                    format!(
+                        "unknown table '{other}' in a turboprop engine (EnginePowerRPM_N1, EnginePowerVC, ITT_N1, CombustionEfficiency_N1)"
+                    ),
+                ),
+            },
+            "function" => {
+                if let Some(mut f) = function::parse_function(c, e, Some(index)) {
+                    let base = f.name.clone().unwrap_or_default();
+                    if !base.contains('/') {
+                        f.name = Some(format!("{prefix}/{base}"));
+                    }
+                    t.functions.push(f);
+                }
+            }
+            "documentation" | "description" => {}
+            other => c.err(e, format!("unsupported element <{other}> in <turboprop_engine>")),
+        }
+    }
+    if t.power_rpm_n1.is_none() {
+        c.err(n, "a turboprop engine needs an EnginePowerRPM_N1 table");
+    }
+    if !t.functions.iter().any(|f| f.name.as_deref() == Some(&format!("{prefix}/EnginePowerVC"))) {
+        c.err(n, "a turboprop engine needs an EnginePowerVC function or table");
+    }
+    t
 }
 
 /// Parses a `<propeller>` root.

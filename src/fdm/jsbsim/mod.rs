@@ -323,11 +323,12 @@ fn read_engine(c: &mut Ctx, e: roxmltree::Node, dirs: &[PathBuf], confine: &Conf
     with_file(&path, parts, c.issues, |c, n, _| match n.tag_name().name() {
         "turbine_engine" => file = Some(aircraft::EngineFileAst::Turbine(Box::new(aircraft::parse_turbine(c, n, index)))),
         "piston_engine" => file = Some(aircraft::EngineFileAst::Piston(engine_files::parse_piston(c, n, index))),
-        other => c.err(n, format!("unsupported engine type <{other}> (turbine_engine or piston_engine)")),
+        "turboprop_engine" => file = Some(aircraft::EngineFileAst::Turboprop(engine_files::parse_turboprop(c, n, index))),
+        other => c.err(n, format!("unsupported engine type <{other}> (turbine_engine, piston_engine or turboprop_engine)")),
     });
     if let Some(file) = file {
-        if matches!(file, aircraft::EngineFileAst::Piston(_)) && propeller.is_none() {
-            c.err(e, "a piston engine needs a propeller thruster");
+        if matches!(file, aircraft::EngineFileAst::Piston(_) | aircraft::EngineFileAst::Turboprop(_)) && propeller.is_none() {
+            c.err(e, "a piston or turboprop engine needs a propeller thruster (ftma flies no other thruster behind them)");
             return;
         }
         parts.engines.push(aircraft::EngineAst { file, propeller, sense, p_factor, feeds, thruster_location, thruster_orient, loc });

@@ -126,7 +126,7 @@ impl Gen<'_> {
                     BinFn::Mul => format!("{x} * {y}"),
                     BinFn::Div => format!("bin_div({x}, {y})"),
                     BinFn::Pow => format!("powf({x}, {y})"),
-                    BinFn::Atan2 => format!("atan2({x}, {y})"),
+                    BinFn::Atan2 => format!("atan2_({x}, {y})"),
                     BinFn::Min => format!("min({x}, {y})"),
                     BinFn::Max => format!("max({x}, {y})"),
                     BinFn::Fmod => format!("bin_fmod({x}, {y})"),

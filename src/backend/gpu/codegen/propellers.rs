@@ -1,6 +1,6 @@
 //! The frame of a propeller engine, generated per engine with its numbers and slots
-//! inlined: `prop_drive_k(dt, turbine_power)` runs the piston engine (or takes a turbine's
-//! output as the shaft power, as JSBSim does), then the propeller, writes their state and
+//! inlined: `prop_drive_k(dt, turbine_power)` runs the piston engine or the turboprop (or
+//! takes a turbine's output as the shaft power, as JSBSim does), then the propeller, writes their state and
 //! properties and returns the body force and moment. Twin of src/fdm/prop_drive.rs with
 //! src/fdm/piston.rs and src/fdm/propeller.rs (f32 here); the helpers are shaders/propeller.wgsl.
 
@@ -140,7 +140,139 @@ impl Gen<'_> {
                     mapin = qs.map_inhg,
                 );
             }
+            EngineKind::Turboprop(t) => {
+                let (q, qs) = (&t.p, &t.s);
+                let pwr = self.kernel_table(&q.power_rpm_n1, "rpm", "n1");
+                let ce = self.kernel_table(&q.combustion_efficiency, "n1", "0.0");
+                let d = l(q.idle_max_delay);
+                let ielu = if q.ielu_max_torque > 0.0 {
+                    format!(
+                        "    {{
+        let tq = g({torque}u);
+        if abs(tq) > {imax} && thr >= old_thr {{ thr = old_thr - 0.1 * dt; ielu = true; }}
+        else if ielu && thr >= old_thr {{ thr = old_thr + 0.05 * dt; ielu = true; }}
+        else {{ ielu = false; }}
+        old_thr = thr;
+    }}
+",
+                        torque = ps.torque,
+                        imax = l(q.ielu_max_torque)
+                    )
+                } else {
+                    String::new()
+                };
+                let _ = write!(
+                    s,
+                    "    var thr = g({thrpos}u);
+    let reversed_prop = g({rev}u) != 0.0;
+    if reversed_prop {{
+        if thr < {beta} {{ thr = 0.0; }} else {{ thr = (thr - {beta}) / (1.0 - {beta}) * {rmp}; }}
+    }}
+    var phase = g({phase}u);
+    var n1 = g({n1}u);
+    var running = g({run}u) != 0.0;
+    var cutoff = g({cut}u) != 0.0;
+    var starter = g({starter}u) != 0.0;
+    var start_time = g({stime}u);
+    var old_thr = g({old}u);
+    var ielu = g({ielus}u) != 0.0;
+    var ff = g({ffpph}u);
+    var ce = g({ces}u);
+    let starved = g({starved}u) != 0.0;
+    let rpm = rpm0 * {gear};
+    if phase == 4.0 && dt > 0.0 {{
+        if running && !starved {{ phase = 1.0; n1 = {idle}; cutoff = false; }} else {{ phase = 0.0; cutoff = true; }}
+    }}
+    if !running && starter && phase == 0.0 {{ phase = 2.0; if start_time < 0.0 {{ start_time = 0.0; }} }}
+    if !running && !cutoff && n1 > 15.0 {{ phase = 3.0; start_time = -1.0; }}
+    if cutoff && phase != 2.0 {{ phase = 0.0; }}
+    if dt == 0.0 {{ phase = 4.0; }}
+    if starved {{ phase = 0.0; }}
+{ielu}    var hp = 0.0;
+    if phase == 0.0 {{
+        running = false;
+        ff = seek(ff, 0.0, 800.0, 800.0, dt);
+        n1 = exp_seek(n1, g(B_QBAR) / 15.0, {d} * 2.5, {d} * 5.0, dt);
+        if rpm > 5.0 {{ hp = -0.012; }}
+    }} else if phase == 1.0 {{
+        running = true;
+        starter = false;
+        n1 = exp_seek(n1, {idle} + thr * {n1f}, {d}, {d} * 2.4, dt);
+        hp = min({pwr} * g({vc}u), {maxp});
+        ce = {ce};
+        ff = {psfc} / ce * hp;
+        if cutoff || starved {{ phase = 0.0; }}
+    }} else if phase == 2.0 {{
+        running = false;
+        ff = 0.0;
+        n1 = exp_seek(n1, {sn1}, {d} * 6.0, {d} * 2.4, dt);
+        hp = min({pwr} * g({vc}u), {maxp});
+        if start_time >= 0.0 {{ start_time += dt; }}
+        if start_time > {mst} && {mst} > 0.0 {{ phase = 0.0; start_time = -1.0; }}
+    }} else if phase == 3.0 {{
+        if n1 > 15.0 && !starved {{
+            if n1 < {idle} {{
+                hp = min({pwr} * g({vc}u), {maxp});
+                n1 = exp_seek(n1, {idle} * 1.1, {d} * 4.0, {d} * 2.4, dt);
+                ce = {ce};
+                ff = {psfc} / ce * hp;
+            }} else {{
+                phase = 1.0;
+                running = true;
+                starter = false;
+                ff = 0.0;
+            }}
+        }} else {{
+            phase = 0.0;
+            starter = false;
+        }}
+    }}
+    put({phase}u, phase);
+    put({n1}u, n1);
+    put({run}u, flag(running));
+    put({cut}u, flag(cutoff));
+    put({starter}u, flag(starter));
+    put({stime}u, start_time);
+    put({old}u, old_thr);
+    put({ielus}u, flag(ielu));
+    put({ffpph}u, ff);
+    put({ffpps}u, ff / 3600.0);
+    put({ces}u, ce);
+    put({php}u, hp);
+    var power = hp * 550.0;
+    if rpm <= 0.1 {{ power = max(power, 0.0); }}
+",
+                    thrpos = es.throttle_pos,
+                    rev = qs.reversed,
+                    beta = l(q.beta_range_end),
+                    rmp = l(q.reverse_max_power),
+                    phase = qs.phase,
+                    n1 = es.n1,
+                    run = es.running,
+                    cut = qs.cutoff,
+                    starter = es.starter,
+                    stime = qs.start_time,
+                    old = qs.old_throttle,
+                    ielus = qs.ielu_intervent,
+                    ffpph = es.fuel_flow_pph,
+                    ffpps = es.fuel_flow_pps,
+                    ces = qs.combustion_efficiency,
+                    starved = es.starved,
+                    gear = l(p.gear_ratio),
+                    idle = l(q.idle_n1),
+                    n1f = l(q.max_n1 - q.idle_n1),
+                    vc = q.power_vc,
+                    maxp = l(q.max_power),
+                    psfc = l(q.psfc),
+                    sn1 = l(q.starter_n1),
+                    mst = l(q.max_starting_time),
+                    php = qs.power_hp,
+                );
+            }
             EngineKind::Turbine(_) => s.push_str("    let power = turbine_power;\n"),
+        }
+        if !matches!(e.kind, EngineKind::Turboprop(_)) {
+            s.push_str("    let reversed_prop = false;\n");
         }
         let fixed = p.max_pitch == p.min_pitch;
         let cp_expr = self.kernel_table(&p.c_power, "j", "pitch");
@@ -169,9 +301,12 @@ impl Gen<'_> {
         if !fixed && p.constant_speed {
             let _ = writeln!(
                 s,
-                "    if g({feather}u) == 0.0 {{
+                "    if g({feather}u) == 0.0 && !reversed_prop {{
         if rpm0 > 200.0 {{ pitch -= ({minr} + ({maxr} - {minr}) * g({adv}u) - rpm0) * dt; }}
         pitch = clamp(pitch, {minp}, {maxp});
+    }} else if g({feather}u) == 0.0 {{
+        if rpm0 > 200.0 {{ pitch += ({minp} - ({minp} - {revp}) * g({thrpos}u) - pitch) / 200.0; }}
+        if rpm0 > {maxr} {{ pitch += ({maxr} - rpm0) / 50.0; pitch = clamp(pitch, {revp}, {maxp}); }}
     }} else {{
         pitch += ({maxp} - pitch) / 300.0;
     }}",
@@ -180,7 +315,9 @@ impl Gen<'_> {
                 maxr = l(p.max_rpm),
                 adv = ps.advance_pos,
                 minp = l(p.min_pitch),
-                maxp = l(p.max_pitch)
+                maxp = l(p.max_pitch),
+                revp = l(p.reverse_pitch),
+                thrpos = es.throttle_pos
             );
         }
         let _ = writeln!(s, "    var cp = {cp_expr} * {};", l(p.cp_factor));

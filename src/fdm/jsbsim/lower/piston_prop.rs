@@ -2,10 +2,10 @@
 //! them), and their parameters derived from the file's numbers with JSBSim's defaults and
 //! its constructor's derived constants (ISFC, airbox and throttle impedances).
 
-use super::super::engine_files::{PistonAst, PropTableAst, PropellerAst};
+use super::super::engine_files::{PistonAst, PropTableAst, PropellerAst, TurbopropAst};
 use super::builder::Builder;
 use super::engine_names::{engine_prop, indexed};
-use crate::fdm::ir::{KernelTable, PistonParams, PistonSlots, PropellerParams, PropellerSlots};
+use crate::fdm::ir::{KernelTable, PistonParams, PistonSlots, PropellerParams, PropellerSlots, Slot, TurbopropParams, TurbopropSlots};
 
 /// JSBSim's unit constants (FGJSBBase).
 pub const INHG_TO_PA: f64 = 3386.38;
@@ -45,6 +45,53 @@ pub(super) fn define_piston_slots(bld: &mut Builder, i: usize, mixture: [u32; 2]
         mixture_cmd: mixture[0],
         mixture_pos: mixture[1],
         starter_gain: bld.define(&p("starter-norm"), 1.0),
+    }
+}
+
+/// Defines a turboprop's properties and state (off, fuel cut off, until started).
+pub(super) fn define_turboprop_slots(bld: &mut Builder, i: usize) -> TurbopropSlots {
+    let p = |w: &str| engine_prop(i, w);
+    TurbopropSlots {
+        phase: bld.internal("turboprop phase", 0.0),
+        cutoff: bld.internal("turboprop fuel cut off", 1.0),
+        reversed: bld.define(&p("reverser"), 0.0),
+        power_hp: bld.define(&p("power-hp"), 0.0),
+        start_time: bld.internal("turboprop start time (s)", -1.0),
+        old_throttle: bld.internal("turboprop limiter's last throttle", 0.0),
+        ielu_intervent: bld.define(&p("ielu_intervent"), 0.0),
+        combustion_efficiency: bld.define(&p("combustion_efficiency"), 1.0),
+    }
+}
+
+/// JSBSim's combustion efficiency against N1 when the file gives none.
+const COMBUSTION_EFFICIENCY: [(f64, f64); 6] =
+    [(60.0, 12.0 / 52.0), (82.0, 12.0 / 30.0), (96.0, 12.0 / 16.0), (100.0, 1.0), (104.0, 1.5), (110.0, 6.0)];
+
+/// A turboprop's parameters with JSBSim's defaults; `power_vc` is its EnginePowerVC slot.
+pub(super) fn turboprop_params(t: &TurbopropAst, power_vc: Slot) -> TurbopropParams {
+    let n = |k: &str, d: f64| *t.numbers.get(k).unwrap_or(&d);
+    let f = |v: &[f64]| v.iter().map(|x| *x as f32).collect::<Vec<f32>>();
+    let combustion_efficiency = match &t.combustion_efficiency {
+        Some((k, v)) => KernelTable::D1 { keys: f(k), values: f(v) },
+        None => KernelTable::D1 {
+            keys: COMBUSTION_EFFICIENCY.iter().map(|r| r.0 as f32).collect(),
+            values: COMBUSTION_EFFICIENCY.iter().map(|r| r.1 as f32).collect(),
+        },
+    };
+    TurbopropParams {
+        idle_n1: n("idlen1", 30.0),
+        max_n1: n("maxn1", 100.0),
+        max_power: n("maxpower", 0.0),
+        psfc: n("psfc", 0.0),
+        idle_max_delay: n("n1idle_max_delay", 1.0),
+        max_starting_time: n("maxstartingtime", 999_999.0),
+        starter_n1: n("startern1", 0.0),
+        ielu_max_torque: n("ielumaxtorque", -1.0),
+        beta_range_end: (n("betarangeend", 0.0) / 100.0).clamp(0.0, 0.99999),
+        reverse_max_power: n("reversemaxpower", 0.0) / 100.0,
+        power_rpm_n1: t.power_rpm_n1.as_ref().map(kernel_table).unwrap_or(KernelTable::D1 { keys: vec![0.0], values: vec![0.0] }),
+        combustion_efficiency,
+        power_vc,
     }
 }
 

@@ -1,14 +1,18 @@
 //! Propulsion: the tanks' and engines' properties (defined before any read is resolved),
-//! then the propulsion phase: each turbine's functions evaluated and its parameters read
-//! with JSBSim's defaults.
+//! then the propulsion phase: each engine's functions evaluated and its parameters read
+//! with JSBSim's defaults (turbines here, piston engines, turboprops and propellers in
+//! `piston_prop`).
 
 use super::super::aircraft::{EngineAst, EngineFileAst, TurbineAst};
 use super::super::Parts;
 use super::builder::{Builder, Phase};
 use super::engine_names::{engine_prop, indexed};
-use super::piston_prop::{define_piston_slots, define_propeller_slots, fcs_slot, piston_params, propeller_params};
+use super::piston_prop::{
+    define_piston_slots, define_propeller_slots, define_turboprop_slots, fcs_slot, piston_params, propeller_params, turboprop_params,
+};
 use crate::fdm::ir::{
-    Engine, EngineKind, EngineSlots, Op, Piston, PistonSlots, Propeller, PropellerSlots, Slot, Tank, Thruster, TurbineParams,
+    Engine, EngineKind, EngineSlots, Op, Piston, PistonSlots, Propeller, PropellerSlots, Slot, Tank, Thruster, TurbineParams, Turboprop,
+    TurbopropSlots,
 };
 use crate::fdm::props::b;
 
@@ -23,6 +27,7 @@ pub(super) fn define_tanks(bld: &mut Builder, parts: &Parts) -> Vec<Tank> {
             let cap = bld.define(&format!("propulsion/{}/capacity-lbs", indexed("tank", i)), t.capacity);
             bld.slots[cap as usize].constant = true;
             bld.define(&format!("propulsion/{}/priority", indexed("tank", i)), t.priority as f64);
+            bld.define(&format!("propulsion/{}/density-lbs_per_gal", indexed("tank", i)), t.density);
             Tank { contents, capacity: t.capacity as f32, unusable: t.unusable as f32, location: t.location, priority: t.priority }
         })
         .collect();
@@ -35,6 +40,7 @@ pub(super) fn define_tanks(bld: &mut Builder, parts: &Parts) -> Vec<Tank> {
 pub(super) struct DefinedEngine {
     pub slots: EngineSlots,
     pub piston: Option<PistonSlots>,
+    pub turboprop: Option<TurbopropSlots>,
     pub propeller: Option<PropellerSlots>,
 }
 
@@ -69,7 +75,8 @@ pub(super) fn define_engine_slots(bld: &mut Builder, parts: &Parts) -> Vec<Defin
         let (mixture, advance, feather) = (pair("mixture"), pair("advance"), pair("feather"));
         let piston = matches!(ast.file, EngineFileAst::Piston(_)).then(|| define_piston_slots(bld, i, mixture));
         let propeller = ast.propeller.as_ref().map(|p| define_propeller_slots(bld, i, p, advance, feather));
-        engine_slots.push(DefinedEngine { slots: s, piston, propeller });
+        let turboprop = matches!(ast.file, EngineFileAst::Turboprop(_)).then(|| define_turboprop_slots(bld, i));
+        engine_slots.push(DefinedEngine { slots: s, piston, turboprop, propeller });
     }
     engine_slots
 }
@@ -101,6 +108,13 @@ pub(super) fn lower_engines(bld: &mut Builder, parts: &Parts, engine_slots: &[De
             EngineFileAst::Turbine(t) => EngineKind::Turbine(lower_turbine(bld, e, t, &fn_slot)),
             EngineFileAst::Piston(p) => {
                 EngineKind::Piston(Piston { p: piston_params(p), s: defined.piston.clone().expect("defined with the engine") })
+            }
+            EngineFileAst::Turboprop(t) => {
+                let power_vc = fn_slot(bld, "EnginePowerVC").unwrap_or_else(|| bld.konst(1.0));
+                EngineKind::Turboprop(Turboprop {
+                    p: turboprop_params(t, power_vc),
+                    s: defined.turboprop.clone().expect("defined with the engine"),
+                })
             }
         };
         engines.push(Engine {
