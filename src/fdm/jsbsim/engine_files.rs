@@ -165,6 +165,35 @@ fn number(c: &mut Ctx, e: roxmltree::Node, target: Option<&str>) -> Option<f64> 
     }
 }
 
+/// An engine file's number element `e`, when `table` lists its tag: converted and stored.
+fn take_number(c: &mut Ctx, e: roxmltree::Node, table: &[(&str, Option<&str>)], numbers: &mut BTreeMap<String, f64>) -> bool {
+    let tag = e.tag_name().name();
+    let Some((_, target)) = table.iter().find(|(t, _)| *t == tag) else { return false };
+    if let Some(v) = number(c, e, *target) {
+        numbers.insert(tag.to_string(), v);
+    }
+    true
+}
+
+/// An engine file's `<function>`, its bare name made `propulsion/engine[i]/NAME`.
+fn engine_function(c: &mut Ctx, e: roxmltree::Node, index: usize) -> Option<FunctionAst> {
+    let mut f = function::parse_function(c, e, Some(index))?;
+    let base = f.name.clone().unwrap_or_default();
+    if !base.contains('/') {
+        f.name = Some(format!("{}/{base}", engine_prefix(index)));
+    }
+    Some(f)
+}
+
+/// `propulsion/engine` (index 0) or `propulsion/engine[i]`.
+fn engine_prefix(index: usize) -> String {
+    if index == 0 {
+        "propulsion/engine".to_string()
+    } else {
+        format!("propulsion/engine[{index}]")
+    }
+}
+
 /// Parses a `<piston_engine>` root for engine number `index`.
 pub fn parse_piston(c: &mut Ctx, n: roxmltree::Node, index: usize) -> PistonAst {
     let mut p = PistonAst {
@@ -174,13 +203,9 @@ pub fn parse_piston(c: &mut Ctx, n: roxmltree::Node, index: usize) -> PistonAst 
         functions: Vec::new(),
         loc: c.loc(n),
     };
-    let prefix = if index == 0 { "propulsion/engine".to_string() } else { format!("propulsion/engine[{index}]") };
     for e in xml::elements(n) {
         let tag = e.tag_name().name();
-        if let Some((_, target)) = PISTON_NUMBERS.iter().find(|(t, _)| *t == tag) {
-            if let Some(v) = number(c, e, *target) {
-                p.numbers.insert(tag.to_string(), v);
-            }
+        if take_number(c, e, PISTON_NUMBERS, &mut p.numbers) {
             continue;
         }
         match tag {
@@ -190,15 +215,7 @@ pub fn parse_piston(c: &mut Ctx, n: roxmltree::Node, index: usize) -> PistonAst 
                 "COMBUSTION" => {}
                 other => c.err(e, format!("unknown table '{other}' in a piston engine (MIXTURE or COMBUSTION)")),
             },
-            "function" => {
-                if let Some(mut f) = function::parse_function(c, e, Some(index)) {
-                    let base = f.name.clone().unwrap_or_default();
-                    if !base.contains('/') {
-                        f.name = Some(format!("{prefix}/{base}"));
-                    }
-                    p.functions.push(f);
-                }
-            }
+            "function" => p.functions.extend(engine_function(c, e, index)),
             t if BOOST.contains(&t) => {
                 c.err(e, format!("supercharged piston engines (<{t}>) are not supported yet"));
             }
@@ -219,13 +236,9 @@ pub fn parse_turboprop(c: &mut Ctx, n: roxmltree::Node, index: usize) -> Turbopr
         functions: Vec::new(),
         loc: c.loc(n),
     };
-    let prefix = if index == 0 { "propulsion/engine".to_string() } else { format!("propulsion/engine[{index}]") };
     for e in xml::elements(n) {
         let tag = e.tag_name().name();
-        if let Some((_, target)) = TURBOPROP_NUMBERS.iter().find(|(t, _)| *t == tag) {
-            if let Some(v) = number(c, e, *target) {
-                t.numbers.insert(tag.to_string(), v);
-            }
+        if take_number(c, e, TURBOPROP_NUMBERS, &mut t.numbers) {
             continue;
         }
         match tag {
@@ -238,7 +251,7 @@ pub fn parse_turboprop(c: &mut Ctx, n: roxmltree::Node, index: usize) -> Turbopr
                 "EnginePowerVC" => {
                     if let Some(table) = function::parse_table(c, e, Some(index)) {
                         t.functions.push(FunctionAst {
-                            name: Some(format!("{prefix}/EnginePowerVC")),
+                            name: Some(format!("{}/EnginePowerVC", engine_prefix(index))),
                             expr: function::Expr::Table(Box::new(table)),
                             loc: c.loc(e),
                         });
@@ -251,15 +264,7 @@ pub fn parse_turboprop(c: &mut Ctx, n: roxmltree::Node, index: usize) -> Turbopr
                     ),
                 ),
             },
-            "function" => {
-                if let Some(mut f) = function::parse_function(c, e, Some(index)) {
-                    let base = f.name.clone().unwrap_or_default();
-                    if !base.contains('/') {
-                        f.name = Some(format!("{prefix}/{base}"));
-                    }
-                    t.functions.push(f);
-                }
-            }
+            "function" => t.functions.extend(engine_function(c, e, index)),
             "documentation" | "description" => {}
             other => c.err(e, format!("unsupported element <{other}> in <turboprop_engine>")),
         }
@@ -267,7 +272,7 @@ pub fn parse_turboprop(c: &mut Ctx, n: roxmltree::Node, index: usize) -> Turbopr
     if t.power_rpm_n1.is_none() {
         c.err(n, "a turboprop engine needs an EnginePowerRPM_N1 table");
     }
-    if !t.functions.iter().any(|f| f.name.as_deref() == Some(&format!("{prefix}/EnginePowerVC"))) {
+    if !t.functions.iter().any(|f| f.name.as_deref() == Some(&format!("{}/EnginePowerVC", engine_prefix(index)))) {
         c.err(n, "a turboprop engine needs an EnginePowerVC function or table");
     }
     t
@@ -284,10 +289,7 @@ pub fn parse_propeller(c: &mut Ctx, n: roxmltree::Node) -> PropellerAst {
     };
     for e in xml::elements(n) {
         let tag = e.tag_name().name();
-        if let Some((_, target)) = PROPELLER_NUMBERS.iter().find(|(t, _)| *t == tag) {
-            if let Some(v) = number(c, e, *target) {
-                p.numbers.insert(tag.to_string(), v);
-            }
+        if take_number(c, e, PROPELLER_NUMBERS, &mut p.numbers) {
             continue;
         }
         match tag {
