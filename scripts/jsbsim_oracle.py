@@ -329,6 +329,40 @@ def setup(args, jsbsim):
     return fdm, ac, root, trim_ms
 
 
+WIND_PROPS = ("atmosphere/wind-north-fps", "atmosphere/wind-east-fps", "atmosphere/wind-down-fps")
+
+
+def set_steady_wind(fdm, init_props, psi_deg, gamma_deg):
+    """Takes a steady wind out of the init props (`atmosphere/wind-north-fps` and
+    `-east-fps`, the air's velocity as JSBSim's run time reads it) and sets it up as the
+    initial condition that flies the IC's airspeed in it: JSBSim's run_ic and trim overwrite
+    atmosphere/wind-* with the IC's wind, and the IC takes its wind with the opposite sign
+    to the run time. So: the airspeed (read back as ic/vt-fps), then ic/vw-mag-fps and
+    ic/vw-dir-deg (the direction the air moves towards), then the ground velocity = air
+    velocity along the heading + wind. Returns the other init props."""
+    wind = {n: v for n, v in init_props if n in WIND_PROPS}
+    rest = [(n, v) for n, v in init_props if n not in WIND_PROPS]
+    if not wind:
+        return rest
+    if wind.get("atmosphere/wind-down-fps", 0.0) != 0.0:
+        raise OracleError("--init-prop atmosphere/wind-down-fps: a vertical steady wind is not "
+                          "supported here (JSBSim's initial condition takes horizontal wind only)",
+                          EXIT_USAGE)
+    if gamma_deg != 0.0:
+        raise OracleError("a steady wind needs --gamma-deg 0 here (the ground velocity is set "
+                          "level along the heading)", EXIT_USAGE)
+    wn = wind.get("atmosphere/wind-north-fps", 0.0)
+    we = wind.get("atmosphere/wind-east-fps", 0.0)
+    va = fdm["ic/vt-fps"]
+    fdm["ic/vw-mag-fps"] = math.hypot(wn, we)
+    fdm["ic/vw-dir-deg"] = math.degrees(math.atan2(we, wn))
+    psi = math.radians(psi_deg)
+    fdm["ic/vn-fps"] = va * math.cos(psi) + wn
+    fdm["ic/ve-fps"] = va * math.sin(psi) + we
+    fdm["ic/vd-fps"] = 0.0
+    return rest
+
+
 def init_and_trim(fdm, jsbsim, ac, alt_ft, mach, lat, lon, psi, gamma,
                   init_props, mode, vc_kts=None):
     """Set the IC (speed: ic/vc-kts when vc_kts is given, else ic/mach), start the engines
@@ -353,6 +387,7 @@ def init_and_trim(fdm, jsbsim, ac, alt_ft, mach, lat, lon, psi, gamma,
         fdm["ic/mach"] = mach
     fdm["ic/psi-true-deg"] = psi
     fdm["ic/gamma-deg"] = gamma
+    init_props = set_steady_wind(fdm, init_props, psi, gamma)
     for name, val in init_props:
         if not has_prop(fdm, name):
             raise OracleError(f"--init-prop: unknown property {name!r} for {ac.label}", EXIT_USAGE)

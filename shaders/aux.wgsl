@@ -22,18 +22,35 @@ fn mach_from_impact_pressure(qc: f32, p: f32) -> f32 {
 }
 
 fn auxiliary() {
-    let u = g(B_U);
-    let v = g(B_V);
-    let w = g(B_W);
+    // Air-relative velocities and rates: the body velocity less the total wind (steady, gust
+    // and turbulence, NED) in body axes; the rates less the turbulence's.
+    let steady = g3(B_WIND_N, B_WIND_E, B_WIND_D);
+    let wind = steady + g3(B_GUST_N, B_GUST_E, B_GUST_D) + g3(B_TURB_N, B_TURB_E, B_TURB_D);
+    put(B_TOTAL_WIND_N, wind.x);
+    put(B_TOTAL_WIND_E, wind.y);
+    put(B_TOTAL_WIND_D, wind.z);
+    put(B_WIND_MAG, length(steady));
+    // JSBSim updates the azimuth only while the north component is not zero.
+    if steady.x != 0.0 {
+        var psiw = atan2(steady.y, steady.x);
+        if psiw < 0.0 {
+            psiw += 6.2831855;
+        }
+        put(B_PSIW, psiw);
+    }
+    let aero = g3(B_U, B_V, B_W) - mulv(frame_dcm, wind);
+    let u = aero.x;
+    let v = aero.y;
+    let w = aero.z;
     let p = g(B_P);
     let q = g(B_Q);
     let r = g(B_R);
     put(B_U_AERO, u);
     put(B_V_AERO, v);
     put(B_W_AERO, w);
-    put(B_P_AERO, p);
-    put(B_Q_AERO, q);
-    put(B_R_AERO, r);
+    put(B_P_AERO, p - g(B_P_TURB));
+    put(B_Q_AERO, q - g(B_Q_TURB));
+    put(B_R_AERO, r - g(B_R_TURB));
     let sphi = sin(g(B_PHI_RAD));
     let cphi = cos(g(B_PHI_RAD));
     let st = sin(g(B_THETA_RAD));

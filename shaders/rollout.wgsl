@@ -11,6 +11,7 @@ fn run_frame(dt: f32) {
     }
     derived();
     atmosphere_lane(dt);
+    winds(dt);
     throttle_copy();
     fcs_ops();
     mass_balance();

@@ -43,10 +43,32 @@ pub fn mach_from_impact_pressure(qc: f32, p: f32) -> f32 {
 
 /// Runs Auxiliary for one lane.
 pub fn auxiliary(l: &mut Lane, m: &Metrics) {
-    // Air-relative velocities and rates (no wind or turbulence is modelled).
-    let (u, v, w) = (l.g(b::U), l.g(b::V), l.g(b::W));
+    // Air-relative velocities and rates: the body velocity less the total wind (steady, gust
+    // and turbulence, NED) in body axes; the rates less the turbulence's.
+    let steady = l.v3([b::WIND_N, b::WIND_E, b::WIND_D]);
+    let wind = steady + l.v3([b::GUST_N, b::GUST_E, b::GUST_D]) + l.v3([b::TURB_N, b::TURB_E, b::TURB_D]);
+    l.set_v3([b::TOTAL_WIND_N, b::TOTAL_WIND_E, b::TOTAL_WIND_D], wind);
+    l.s(b::WIND_MAG, steady.length());
+    // JSBSim updates the azimuth only while the north component is not zero.
+    if steady.x != 0.0 {
+        let mut psiw = steady.y.atan2(steady.x);
+        if psiw < 0.0 {
+            psiw += std::f32::consts::TAU;
+        }
+        l.s(b::PSIW, psiw);
+    }
+    let aero = l.v3([b::U, b::V, b::W]) - dcm_n2b(quat(l)) * wind;
+    let (u, v, w) = (aero.x, aero.y, aero.z);
     let (p, q, r) = (l.g(b::P), l.g(b::Q), l.g(b::R));
-    for (s, x) in [(b::U_AERO, u), (b::V_AERO, v), (b::W_AERO, w), (b::P_AERO, p), (b::Q_AERO, q), (b::R_AERO, r)] {
+    let turb_pqr = l.v3([b::P_TURB, b::Q_TURB, b::R_TURB]);
+    for (s, x) in [
+        (b::U_AERO, u),
+        (b::V_AERO, v),
+        (b::W_AERO, w),
+        (b::P_AERO, p - turb_pqr.x),
+        (b::Q_AERO, q - turb_pqr.y),
+        (b::R_AERO, r - turb_pqr.z),
+    ] {
         l.s(s, x);
     }
     // Euler angle rates.

@@ -100,7 +100,10 @@ pub fn apply(batch: &mut Batch, inst: usize, ic: &InitialCondition) {
 }
 
 /// Sets attitude and velocity for α, β, φ, γ, heading and true airspeed `vt`, keeping the
-/// position (used by trim for each candidate).
+/// position (used by trim for each candidate). The airspeed is relative to the air mass:
+/// the ground velocity is the air-relative one plus the instance's steady wind
+/// (`atmosphere/wind-*-fps`), as JSBSim's run time has it (its initial condition takes the
+/// wind with the opposite sign; scripts/jsbsim_oracle.py sets it up so both agree).
 pub fn set_attitude_velocity(batch: &mut Batch, inst: usize, ic: &InitialCondition, vt: f32) {
     let q = quat_from_euler(ic.phi, ic.theta(), ic.heading_deg.to_radians());
     for (s, v) in [b::Q0, b::Q1, b::Q2, b::Q3].into_iter().zip(q) {
@@ -110,7 +113,8 @@ pub fn set_attitude_velocity(batch: &mut Batch, inst: usize, ic: &InitialConditi
     let (sa, ca) = ic.alpha.sin_cos();
     let (sb, cb) = ic.beta.sin_cos();
     let uvw = Vec3::new(vt * ca * cb, vt * sb, vt * sa * cb);
-    let vn = c.transpose() * uvw;
+    let wind = Vec3::new(batch.get(b::WIND_N, inst), batch.get(b::WIND_E, inst), batch.get(b::WIND_D, inst));
+    let vn = c.transpose() * uvw + wind;
     batch.set(b::VN, inst, vn.x);
     batch.set(b::VE, inst, vn.y);
     batch.set(b::VD, inst, vn.z);

@@ -26,3 +26,4 @@ pub mod state_copy;
 pub mod trim;
 pub mod turbine;
 pub mod turboprop;
+pub mod winds;

@@ -154,6 +154,34 @@ builtins! {
     DENSITY_ALT = "atmosphere/density-altitude", 0.0, Computed;
     PRESSURE_ALT = "atmosphere/pressure-altitude", 0.0, Computed;
     DELTA_T = "atmosphere/delta-T", 0.0, Input;
+    // --- winds (FGWinds): the steady wind, a gust and turbulence, NED (ft/s, the air's
+    // velocity: a wind from the north has a negative north component) ---
+    WIND_N = "atmosphere/wind-north-fps", 0.0, Input;
+    WIND_E = "atmosphere/wind-east-fps", 0.0, Input;
+    WIND_D = "atmosphere/wind-down-fps", 0.0, Input;
+    GUST_N = "atmosphere/gust-north-fps", 0.0, Input;
+    GUST_E = "atmosphere/gust-east-fps", 0.0, Input;
+    GUST_D = "atmosphere/gust-down-fps", 0.0, Input;
+    TURB_N = "atmosphere/turb-north-fps", 0.0, Input;
+    TURB_E = "atmosphere/turb-east-fps", 0.0, Input;
+    TURB_D = "atmosphere/turb-down-fps", 0.0, Input;
+    TOTAL_WIND_N = "atmosphere/total-wind-north-fps", 0.0, Computed;
+    TOTAL_WIND_E = "atmosphere/total-wind-east-fps", 0.0, Computed;
+    TOTAL_WIND_D = "atmosphere/total-wind-down-fps", 0.0, Computed;
+    WIND_MAG = "atmosphere/wind-mag-fps", 0.0, Computed;
+    PSIW = "atmosphere/psiw-rad", 0.0, Computed;
+    P_TURB = "atmosphere/p-turb-rad_sec", 0.0, Computed;
+    Q_TURB = "atmosphere/q-turb-rad_sec", 0.0, Computed;
+    R_TURB = "atmosphere/r-turb-rad_sec", 0.0, Computed;
+    TURB_TYPE = "atmosphere/turb-type", 3.0, Input;
+    TURB_SEVERITY = "atmosphere/turbulence/milspec/severity", 0.0, Input;
+    TURB_W20 = "atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps", 0.0, Input;
+    XI_U = "ftma/winds/xi-u-fps", 0.0, Computed;
+    XI_V = "ftma/winds/xi-v-fps", 0.0, Computed;
+    XI_W = "ftma/winds/xi-w-fps", 0.0, Computed;
+    XI_P = "ftma/winds/xi-p-rad_sec", 0.0, Computed;
+    XI_Q = "ftma/winds/xi-q-rad_sec", 0.0, Computed;
+    XI_R = "ftma/winds/xi-r-rad_sec", 0.0, Computed;
     KIN_VISC = "atmosphere/kinematic-viscosity-ft2_s", 0.0, Computed;
     TAT_R = "propulsion/tat-r", 0.0, Computed;
     TAT_C = "propulsion/tat-c", 0.0, Computed;

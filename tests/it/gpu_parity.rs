@@ -147,7 +147,7 @@ fn one_frame_of_propeller_aircraft() {
 const FTMA: &str = env!("CARGO_BIN_EXE_ftma");
 
 /// `ftma fly` of a golden case (its aircraft, condition and controls) on `backend`.
-fn fly_cli(case: (&str, &str, f32, f32), backend: &str, out: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
+fn fly_cli(case: (&str, &str, f32, f32), extra: &[&str], backend: &str, out: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let (dir, aircraft, alt, mach) = case;
     let controls = common::golden(dir, "controls.csv");
     let (alt, mach) = (alt.to_string(), mach.to_string());
@@ -166,6 +166,7 @@ fn fly_cli(case: (&str, &str, f32, f32), backend: &str, out: &std::path::Path) -
             controls.to_str().unwrap(),
         ])
         .args(["--out", out.to_str().unwrap()])
+        .args(extra)
         .args(["--backend", backend, "--adapter", &std::env::var("FTMA_TEST_ADAPTER").unwrap_or_else(|_| "llvmpipe".into())])
         .output()
         .unwrap();
@@ -183,18 +184,25 @@ fn fly_gpu_matches_fly_cpu_over_30_s() {
     let dir = std::env::temp_dir().join(format!("ftma-gpu-fly-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let mut bad = vec![];
-    // The F-16 (turbine) and the c172p (piston engine and propeller), golden controls.
-    for case in [("f16", "f16", 8000.0, 0.6), ("c172p-2000", "c172p", 2000.0, 0.141)] {
-        let (hc, cpu) = fly_cli(case, "cpu", &dir.join(format!("{}-cpu.csv", case.0)));
-        let (hg, gpu) = fly_cli(case, "gpu", &dir.join(format!("{}-gpu.csv", case.0)));
+    // The F-16 (turbine; also in a 50 ft/s crosswind) and the c172p (piston engine and
+    // propeller), golden controls.
+    let wind: &[&str] = &["--init-prop", "atmosphere/wind-east-fps=50"];
+    for (label, case, extra) in [
+        ("f16", ("f16", "f16", 8000.0, 0.6), &[][..]),
+        ("f16 in wind", ("f16", "f16", 8000.0, 0.6), wind),
+        ("c172p", ("c172p-2000", "c172p", 2000.0, 0.141), &[][..]),
+    ] {
+        let tag = label.replace(' ', "-");
+        let (hc, cpu) = fly_cli(case, extra, "cpu", &dir.join(format!("{tag}-cpu.csv")));
+        let (hg, gpu) = fly_cli(case, extra, "gpu", &dir.join(format!("{tag}-gpu.csv")));
         assert_eq!(hc, hg);
         assert_eq!(cpu.len(), gpu.len());
         for (prop, tol) in common::FLY_TOL {
             let k = hc.iter().position(|h| h == prop).unwrap_or_else(|| panic!("{prop} not recorded"));
             let d = cpu.iter().zip(&gpu).map(|(a, b)| (a[k] - b[k]).abs()).fold(0.0, f64::max);
-            eprintln!("fly {} 30 s, GPU vs CPU: max |Δ {prop}| = {d:.3e} (tolerance {tol})", case.0);
+            eprintln!("fly {label} 30 s, GPU vs CPU: max |Δ {prop}| = {d:.3e} (tolerance {tol})");
             if d > *tol {
-                bad.push(format!("{}: {prop}: {d}", case.0));
+                bad.push(format!("{label}: {prop}: {d}"));
             }
         }
     }

@@ -27,3 +27,5 @@ mod proptest_parsers;
 mod sweep;
 mod task_rules;
 mod train_cli;
+mod turbulence;
+mod winds;

@@ -43,6 +43,7 @@ pub const FIXED: &[(&str, &str)] = &[
     ("mass.wgsl", include_str!("../../../../shaders/mass.wgsl")),
     ("turbine.wgsl", include_str!("../../../../shaders/turbine.wgsl")),
     ("propeller.wgsl", include_str!("../../../../shaders/propeller.wgsl")),
+    ("winds.wgsl", include_str!("../../../../shaders/winds.wgsl")),
     ("forces.wgsl", include_str!("../../../../shaders/forces.wgsl")),
     ("tables.wgsl", include_str!("../../../../shaders/tables.wgsl")),
     ("ops.wgsl", include_str!("../../../../shaders/ops.wgsl")),
