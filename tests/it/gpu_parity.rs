@@ -22,18 +22,7 @@ fn ic(aircraft: &str) -> AircraftIc {
 }
 
 fn ic_at(aircraft: &str, altitude_ft: f32, mach: f32) -> AircraftIc {
-    AircraftIc {
-        aircraft: aircraft.into(),
-        jsbsim_root: None,
-        altitude_ft,
-        mach: Some(mach),
-        vc_kts: None,
-        lat_deg: 0.0,
-        lon_deg: 0.0,
-        heading_deg: 0.0,
-        gamma_deg: 0.0,
-        init_prop: vec![],
-    }
+    common::aircraft_ic(aircraft, altitude_ft, mach)
 }
 
 /// Relative difference with a floor.

@@ -19,18 +19,7 @@ fn ic(aircraft: &str) -> AircraftIc {
 fn ic_at(aircraft: &str, altitude_ft: f32, mach: f32) -> AircraftIc {
     let path = repo().join(aircraft);
     let aircraft = if aircraft.ends_with(".xml") { path.to_str().unwrap().to_string() } else { aircraft.to_string() };
-    AircraftIc {
-        aircraft,
-        jsbsim_root: None,
-        altitude_ft,
-        mach: Some(mach),
-        vc_kts: None,
-        lat_deg: 0.0,
-        lon_deg: 0.0,
-        heading_deg: 0.0,
-        gamma_deg: 0.0,
-        init_prop: vec![],
-    }
+    aircraft_ic(&aircraft, altitude_ft, mach)
 }
 
 fn ftma_trim(aircraft: &str, alt: f32, mach: f32) -> serde_json::Value {

@@ -8,7 +8,7 @@
 //! 0.5–2, 2–60 Hz), which must agree within 10% for light, moderate and severe turbulence.
 
 use crate::common::*;
-use ftma::cli::{AircraftIc, TrimChoice};
+use ftma::cli::TrimChoice;
 use ftma::fdm::props::b;
 use std::fmt::Write;
 
@@ -30,18 +30,7 @@ fn stats(py: &str, args: &[&str]) -> serde_json::Value {
 /// ftma's gusts: the trimmed f16, its turbulence kernel run frame after frame on `LANES`
 /// instances with the airspeed and altitude held, written as CSV `lane,u,v,w`.
 fn ftma_series(severity: u32, w20: f64, path: &std::path::Path) {
-    let ic = AircraftIc {
-        aircraft: "f16".into(),
-        jsbsim_root: None,
-        altitude_ft: 8000.0,
-        mach: Some(0.6),
-        vc_kts: None,
-        lat_deg: 0.0,
-        lon_deg: 0.0,
-        heading_deg: 0.0,
-        gamma_deg: 0.0,
-        init_prop: vec![],
-    };
+    let ic = aircraft_ic("f16", 8000.0, 0.6);
     let (one, _) = ftma::commands::aircraft_start::start(&ic, TrimChoice::Full).unwrap();
     let state = one.lane_state(0);
     let mut batch = ftma::Batch::new(one.model.clone(), LANES);
