@@ -267,8 +267,12 @@ STATED_WHY = {
 OVERRIDES = {
     "t6texan2": ({"altitude_ft": 10000.0, "mach": 0.35},
                  "a PT6A turboprop trainer modelled as a turbine_engine with a direct thruster: the turboprop cruise"),
-    "OV10": ({"altitude_ft": 10000.0, "mach": 0.35},
-             "a T76 turboprop modelled as turbine_engine with direct thrusters: the turboprop cruise"),
+    "F80C": ({"altitude_ft": 10000.0, "mach": 0.4},
+             "a straight-wing jet whose model runs out of thrust at Mach 0.6; JSBSim's model trims at "
+             "Mach 0.3-0.4 (a grid of 5,000-30,000 ft by Mach 0.3-0.9), so 10,000 ft / M 0.4"),
+    "OV10": ({"altitude_ft": 5000.0, "mach": 0.2},
+             "a T76 turboprop modelled as turbine_engine with direct thrusters; JSBSim's model trims "
+             "only slow (a grid of 2,000-15,000 ft by Mach 0.2-0.5 trims at Mach 0.2 alone), so 5,000 ft / M 0.2"),
     "T37": ({"altitude_ft": 8000.0, "mach": 0.35},
             "a slow jet trainer (top speed ≈ 0.5 Mach here); JSBSim's model runs out of thrust at 0.6 and at 0.45, so a slow cruise"),
     "DHC6": ({"altitude_ft": 10000.0, "mach": 0.25},
