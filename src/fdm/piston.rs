@@ -22,6 +22,9 @@ pub struct PistonState {
     pub running: bool,
     /// Fuel flow (lbs/s), last frame's: the engine runs on any fuel flow.
     pub fuel_flow_lbs: f64,
+    /// The supercharger's speed (0-based) and the air flow of the last frame (m³/s).
+    pub boost_speed: f64,
+    pub v_dot_air: f64,
 }
 
 /// What the engine reads this frame.
@@ -76,7 +79,34 @@ pub fn piston(p: &PistonParams, st: &mut PistonState, i: &PistonInputs, dt: f64)
     }
     st.tmap -= dmap;
     let pmep = (st.tmap - i.p_amb) * p.volumetric_efficiency;
-    let map = st.tmap;
+    let mut map = st.tmap;
+    let mut boost_loss_hp = 0.0;
+    if let Some(bo) = &p.boost {
+        // The speed: set by hand (clamped), or switched by the ambient pressure.
+        let top = (bo.speeds - 1) as f64;
+        if bo.manual {
+            st.boost_speed = st.boost_speed.clamp(0.0, top);
+        } else {
+            if st.boost_speed < top && i.p_amb < bo.switch_pressure[st.boost_speed as usize] - bo.hysteresis {
+                st.boost_speed += 1.0;
+            }
+            if st.boost_speed > 0.0 && i.p_amb > bo.switch_pressure[st.boost_speed as usize - 1] + bo.hysteresis {
+                st.boost_speed -= 1.0;
+            }
+        }
+        let k = st.boost_speed as usize;
+        map = st.tmap * ((bo.mul[k] - 1.0) / bo.rated_rpm[k] * rpm + 1.0);
+        if !bo.no_clip {
+            let limit = if bo.takeoff && i.throttle > 0.98 { bo.takeoff_map[k] } else { bo.rated_map[k] };
+            map = map.min(limit);
+        }
+        if bo.loss_factor > 0.0 {
+            let gamma = 1.414;
+            boost_loss_hp =
+                st.tmap * st.v_dot_air * gamma / (gamma - 1.0) * ((map / st.tmap).powf((gamma - 1.0) / gamma) - 1.0) * bo.loss_factor
+                    / 745.7;
+        }
+    }
     // Air flow.
     let gamma = 1.3;
     let cr = p.compression_ratio;
@@ -84,6 +114,7 @@ pub fn piston(p: &PistonParams, st: &mut PistonState, i: &PistonInputs, dt: f64)
     let ve = (gamma - 1.0) / gamma + (cr - mratio) / (gamma * (cr - 1.0));
     let swept_volume = p.displacement_m3 * (rpm / 60.0) / 2.0;
     let v_dot_air = swept_volume * p.volumetric_efficiency * ve;
+    st.v_dot_air = v_dot_air;
     let m_dot_air = v_dot_air * map / (R_AIR * i.t_amb);
     // Fuel flow.
     let mut equivalence_ratio = 1.3 * i.mixture * 101_325.0 / i.p_amb;
@@ -113,7 +144,7 @@ pub fn piston(p: &PistonParams, st: &mut PistonState, i: &PistonInputs, dt: f64)
     if indicated_hp < 0.125 {
         st.running = false;
     }
-    PistonOutputs { hp: indicated_hp + pumping_hp, map_pa: map }
+    PistonOutputs { hp: indicated_hp + pumping_hp - boost_loss_hp, map_pa: map }
 }
 
 #[cfg(test)]
@@ -152,6 +183,7 @@ mod tests {
             starter_rpm: 2.0 * idle,
             starter_torque: 64.0,
             mixture_efficiency: KernelTable::D1 { keys: vec![0.05, 0.07786, 0.08845, 0.125], values: vec![0.0, 1.0, 1.0, 0.0] },
+            boost: None,
         }
     }
 
@@ -170,7 +202,7 @@ mod tests {
             starved: false,
             rpm: 2700.0,
         };
-        let mut st = PistonState { tmap: 101_325.0, running: true, fuel_flow_lbs: 0.01 };
+        let mut st = PistonState { tmap: 101_325.0, running: true, fuel_flow_lbs: 0.01, boost_speed: 0.0, v_dot_air: 0.0 };
         let mut out = piston(&p, &mut st, &i, 0.5);
         for _ in 0..40 {
             out = piston(&p, &mut st, &i, 0.5);
@@ -179,6 +211,44 @@ mod tests {
         // The manifold settles at the airbox's share of ambient pressure: maxmp (28.5 inHg).
         assert!((out.map_pa / INHG_TO_PA - 28.5).abs() < 0.05, "{}", out.map_pa / INHG_TO_PA);
         assert!(out.hp > 120.0 && out.hp < 180.0, "{}", out.hp);
+    }
+
+    #[test]
+    fn a_supercharger_raises_the_manifold_pressure_up_to_its_rating() {
+        let mut p = io320();
+        let rated = 150_000.0;
+        p.boost = Some(crate::fdm::ir::Boost {
+            speeds: 1,
+            manual: true,
+            no_clip: false,
+            takeoff: false,
+            loss_factor: 0.0,
+            rated_map: [rated; 3],
+            takeoff_map: [rated; 3],
+            mul: [2.0, 1.0, 1.0],
+            rated_rpm: [2700.0; 3],
+            switch_pressure: [0.0; 2],
+            hysteresis: 0.0,
+        });
+        let i = PistonInputs {
+            p_amb: 70_000.0,
+            p_total: 70_000.0,
+            t_amb: 270.0,
+            throttle: 1.0,
+            mixture: 0.87,
+            magnetos: 3.0,
+            starter: false,
+            starter_gain: 1.0,
+            starved: false,
+            rpm: 1350.0,
+        };
+        let mut st = PistonState { tmap: 60_000.0, running: true, fuel_flow_lbs: 0.01, boost_speed: 5.0, v_dot_air: 0.0 };
+        let out = piston(&p, &mut st, &i, 0.0);
+        // Half the rated rpm: half the multiplier's rise (×1.5), below the rating; the
+        // speed set by hand is clamped to the one there is.
+        assert!((out.map_pa - 90_000.0).abs() < 1e-6 && st.boost_speed == 0.0, "{} {}", out.map_pa, st.boost_speed);
+        st.tmap = 120_000.0;
+        assert_eq!(piston(&p, &mut st, &i, 0.0).map_pa, rated);
     }
 
     #[test]
@@ -196,7 +266,7 @@ mod tests {
             starved: false,
             rpm: 2000.0,
         };
-        let mut st = PistonState { tmap: 101_325.0, running: true, fuel_flow_lbs: 0.01 };
+        let mut st = PistonState { tmap: 101_325.0, running: true, fuel_flow_lbs: 0.01, boost_speed: 0.0, v_dot_air: 0.0 };
         let out = piston(&p, &mut st, &i, 1.0 / 120.0);
         assert!(!st.running);
         assert!(out.hp < 0.0, "{}", out.hp);

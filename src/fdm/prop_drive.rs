@@ -82,9 +82,16 @@ fn write_turboprop(l: &mut Lane, e: &Engine, t: &Turboprop, st: &TurbopropState)
 }
 
 fn read(l: &Lane, e: &Engine, power: Power, pr: &Propeller) -> Drive {
-    let (tmap, mixture, magnetos, starter_gain) = match power {
-        Power::Piston(p) => (l.g(p.s.tmap) as f64, l.g(p.s.mixture_pos) as f64, l.g(p.s.magnetos) as f64, l.g(p.s.starter_gain) as f64),
-        Power::Turboprop(_) | Power::Turbine(_) => (0.0, 0.0, 0.0, 0.0),
+    let (tmap, mixture, magnetos, starter_gain, boost_speed, v_dot_air) = match power {
+        Power::Piston(p) => (
+            l.g(p.s.tmap) as f64,
+            l.g(p.s.mixture_pos) as f64,
+            l.g(p.s.magnetos) as f64,
+            l.g(p.s.starter_gain) as f64,
+            l.g(p.s.boost_speed) as f64,
+            l.g(p.s.v_dot_air) as f64,
+        ),
+        Power::Turboprop(_) | Power::Turbine(_) => (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
     };
     let turboprop = match power {
         Power::Turboprop(t) => Some(read_turboprop(l, e, t, pr)),
@@ -97,7 +104,13 @@ fn read(l: &Lane, e: &Engine, power: Power, pr: &Propeller) -> Drive {
     let hub = structural_to_body(Vec3::new(loc[0] as f32, loc[1] as f32, loc[2] as f32), cg).as_dvec3();
     let prop = PropState { rpm: l.g(pr.s.rpm) as f64, pitch: l.g(pr.s.blade_angle) as f64 };
     Drive {
-        piston: PistonState { tmap, running: l.g(s.running) != 0.0, fuel_flow_lbs: l.g(s.fuel_flow_pph) as f64 / 3600.0 },
+        piston: PistonState {
+            tmap,
+            running: l.g(s.running) != 0.0,
+            fuel_flow_lbs: l.g(s.fuel_flow_pph) as f64 / 3600.0,
+            boost_speed,
+            v_dot_air,
+        },
         inputs: PistonInputs {
             p_amb: l.g(b::P_PSF) as f64 * PSF_TO_PA,
             p_total: l.g(b::PT_PSF) as f64 * PSF_TO_PA,
@@ -163,6 +176,8 @@ fn step(d: &mut Drive, power: Power, pr: &Propeller, dt: f64) -> (f64, f64, Prop
 fn write_state(l: &mut Lane, e: &Engine, power: Power, pr: &Propeller, d: &Drive) {
     if let Power::Piston(p) = power {
         l.s(p.s.tmap, d.piston.tmap as f32);
+        l.s(p.s.boost_speed, d.piston.boost_speed as f32);
+        l.s(p.s.v_dot_air, d.piston.v_dot_air as f32);
         l.s(e.slots.running, if d.piston.running { 1.0 } else { 0.0 });
         l.s(e.slots.fuel_flow_pph, (d.piston.fuel_flow_lbs * 3600.0) as f32);
         l.s(e.slots.fuel_flow_pps, d.piston.fuel_flow_lbs as f32);
@@ -181,6 +196,12 @@ pub fn prop_frame(l: &mut Lane, e: &Engine, power: Power, pr: &Propeller, dt: f6
     let mut d = read(l, e, power, pr);
     let (hp, map_pa, out) = step(&mut d, power, pr, dt);
     write_state(l, e, power, pr, &d);
+    write_outputs(l, e, power, pr, hp, map_pa, &out);
+    out
+}
+
+/// The engine's and propeller's outputs of a step, as their properties.
+fn write_outputs(l: &mut Lane, e: &Engine, power: Power, pr: &Propeller, hp: f64, map_pa: f64, out: &PropOutputs) {
     match power {
         Power::Piston(p) => {
             l.s(p.s.power_hp, hp as f32);
@@ -197,7 +218,6 @@ pub fn prop_frame(l: &mut Lane, e: &Engine, power: Power, pr: &Propeller, dt: f6
     l.s(pr.s.induced_velocity, out.induced_velocity as f32);
     l.s(pr.s.power_required, out.power_required as f32);
     l.s(pr.s.torque, out.torque as f32);
-    out
 }
 
 /// JSBSim's GetSteadyState for one engine: the engine and propeller marched in 0.5 s steps
@@ -218,9 +238,12 @@ fn march_to_steady_state(l: &mut Lane, e: &Engine, power: Power, pr: &Propeller,
         }
     }
     let (mut last, mut steady_count) = (0.0f64, 0u32);
+    let mut outputs = None;
     for _ in 0..STEADY_MAX {
-        let (_, _, out) = step(&mut d, power, pr, STEADY_DT);
-        if (last - out.thrust).abs() < STEADY_TOL {
+        let (hp, map_pa, out) = step(&mut d, power, pr, STEADY_DT);
+        let thrust = out.thrust;
+        outputs = Some((hp, map_pa, out));
+        if (last - thrust).abs() < STEADY_TOL {
             steady_count += 1;
             if steady_count > STEADY_HOLD {
                 break;
@@ -228,9 +251,12 @@ fn march_to_steady_state(l: &mut Lane, e: &Engine, power: Power, pr: &Propeller,
         } else {
             steady_count = 0;
         }
-        last = out.thrust;
+        last = thrust;
     }
     write_state(l, e, power, pr, &d);
+    if let Some((hp, map_pa, out)) = outputs {
+        write_outputs(l, e, power, pr, hp, map_pa, &out);
+    }
 }
 
 /// JSBSim's InitRunning for a piston engine: both magnetos on, the propeller at twice idle

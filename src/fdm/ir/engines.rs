@@ -91,6 +91,32 @@ pub struct PistonParams {
     pub starter_torque: f64,
     /// Mixture efficiency against the fuel/air ratio (the file's MIXTURE table or JSBSim's).
     pub mixture_efficiency: KernelTable,
+    /// The supercharger, when the engine has one.
+    pub boost: Option<Boost>,
+}
+
+/// A piston engine's supercharger (FGPiston's boost speeds), derived as its constructor does.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Boost {
+    /// Speeds in use (1 to 3).
+    pub speeds: usize,
+    /// The speed is set by hand (`propulsion/engine[i]/boost-speed`), else switched by
+    /// ambient pressure with a hysteresis.
+    pub manual: bool,
+    /// No clipping of the manifold pressure to the rated (or take-off) pressure.
+    pub no_clip: bool,
+    /// Above 0.98 throttle the take-off manifold pressure applies.
+    pub takeoff: bool,
+    /// Multiplier of the power the supercharger takes (0: free).
+    pub loss_factor: f64,
+    /// Per speed: rated and take-off manifold pressure (Pa), pressure multiplier, rated rpm.
+    pub rated_map: [f64; 3],
+    pub takeoff_map: [f64; 3],
+    pub mul: [f64; 3],
+    pub rated_rpm: [f64; 3],
+    /// Ambient pressures (Pa) of the switch to the next speed, and the hysteresis (Pa).
+    pub switch_pressure: [f64; 2],
+    pub hysteresis: f64,
 }
 
 /// A piston engine's state and property slots.
@@ -111,6 +137,10 @@ pub struct PistonSlots {
     pub mixture_pos: Slot,
     /// propulsion/engine[i]/starter-norm (the starter's gain, default 1).
     pub starter_gain: Slot,
+    /// propulsion/engine[i]/boost-speed (0-based) and the air flow of the last frame (m³/s,
+    /// for the supercharger's power).
+    pub boost_speed: Slot,
+    pub v_dot_air: Slot,
 }
 
 /// A piston engine compiled.

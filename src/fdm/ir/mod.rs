@@ -161,7 +161,18 @@ impl Model {
             }
             if let EngineKind::Piston(p) = &e.kind {
                 let s = &p.s;
-                v.extend([s.map_pa, s.map_inhg, s.tmap, s.power_hp, s.magnetos, s.mixture_cmd, s.mixture_pos, s.starter_gain]);
+                v.extend([
+                    s.map_pa,
+                    s.map_inhg,
+                    s.tmap,
+                    s.power_hp,
+                    s.magnetos,
+                    s.mixture_cmd,
+                    s.mixture_pos,
+                    s.starter_gain,
+                    s.boost_speed,
+                    s.v_dot_air,
+                ]);
             }
             if let EngineKind::Turboprop(t) = &e.kind {
                 let s = &t.s;

@@ -382,7 +382,8 @@ pub fn parse_turbine(c: &mut Ctx, n: roxmltree::Node, index: usize) -> TurbineAs
                         }
                         _ => v,
                     };
-                    t.numbers.insert(tag.to_string(), v);
+                    // JSBSim reads the first element of a name; a repeated one is ignored.
+                    t.numbers.entry(tag.to_string()).or_insert(v);
                 }
                 None => c.err(e, format!("expected a number, found '{s}'")),
             }

@@ -107,6 +107,24 @@ pub const PISTON_NUMBERS: &[(&str, Option<&str>)] = &[
     ("oil-pressure-rpm-max", None),
     ("oil-viscosity-index", None),
     ("injected", None),
+    // Supercharging: speeds, their rated boost (psi), power (hp), rpm and altitude (ft).
+    ("numboostspeeds", None),
+    ("boostoverride", None),
+    ("boostmanual", None),
+    ("takeoffboost", Some("PSI")),
+    ("boost-loss-factor", None),
+    ("ratedboost1", Some("PSI")),
+    ("ratedboost2", Some("PSI")),
+    ("ratedboost3", Some("PSI")),
+    ("ratedpower1", Some("HP")),
+    ("ratedpower2", Some("HP")),
+    ("ratedpower3", Some("HP")),
+    ("ratedrpm1", None),
+    ("ratedrpm2", None),
+    ("ratedrpm3", None),
+    ("ratedaltitude1", Some("FT")),
+    ("ratedaltitude2", Some("FT")),
+    ("ratedaltitude3", Some("FT")),
 ];
 
 /// Propeller numbers (element, target unit).
@@ -123,27 +141,6 @@ pub const PROPELLER_NUMBERS: &[(&str, Option<&str>)] = &[
     ("reversepitch", None),
     ("ct_factor", None),
     ("cp_factor", None),
-];
-
-/// The supercharger elements ftma does not model yet.
-const BOOST: &[&str] = &[
-    "numboostspeeds",
-    "boostoverride",
-    "boostmanual",
-    "takeoffboost",
-    "boost-loss-factor",
-    "ratedboost1",
-    "ratedboost2",
-    "ratedboost3",
-    "ratedpower1",
-    "ratedpower2",
-    "ratedpower3",
-    "ratedrpm1",
-    "ratedrpm2",
-    "ratedrpm3",
-    "ratedaltitude1",
-    "ratedaltitude2",
-    "ratedaltitude3",
 ];
 
 /// A number element converted to `target` (None: as written; `unit` must then be absent).
@@ -165,12 +162,14 @@ fn number(c: &mut Ctx, e: roxmltree::Node, target: Option<&str>) -> Option<f64> 
     }
 }
 
-/// An engine file's number element `e`, when `table` lists its tag: converted and stored.
+/// An engine file's number element `e`, when `table` lists its tag: converted and stored
+/// (the first of a repeated tag, as JSBSim reads it).
 fn take_number(c: &mut Ctx, e: roxmltree::Node, table: &[(&str, Option<&str>)], numbers: &mut BTreeMap<String, f64>) -> bool {
     let tag = e.tag_name().name();
     let Some((_, target)) = table.iter().find(|(t, _)| *t == tag) else { return false };
     if let Some(v) = number(c, e, *target) {
-        numbers.insert(tag.to_string(), v);
+        // JSBSim reads the first element of a name (FindElement); a repeated one is ignored.
+        numbers.entry(tag.to_string()).or_insert(v);
     }
     true
 }
@@ -216,9 +215,6 @@ pub fn parse_piston(c: &mut Ctx, n: roxmltree::Node, index: usize) -> PistonAst 
                 other => c.err(e, format!("unknown table '{other}' in a piston engine (MIXTURE or COMBUSTION)")),
             },
             "function" => p.functions.extend(engine_function(c, e, index)),
-            t if BOOST.contains(&t) => {
-                c.err(e, format!("supercharged piston engines (<{t}>) are not supported yet"));
-            }
             "documentation" | "description" => {}
             other => c.err(e, format!("unsupported element <{other}> in <piston_engine>")),
         }

@@ -6,11 +6,49 @@
 
 use super::literals::lit;
 use super::Gen;
-use crate::fdm::ir::{Engine, EngineKind, KernelTable};
+use crate::fdm::ir::{Boost, Engine, EngineKind, KernelTable};
 use std::fmt::Write;
 
 fn l(v: f64) -> String {
     lit(v as f32)
+}
+
+/// The supercharger's part of the manifold pressure (after the throttle's lagged pressure
+/// `tmap`, before the air flow): the speed switched or clamped, `map` boosted and clipped,
+/// and the power the supercharger takes (`boost_loss`). Empty without a supercharger.
+fn boost_code(b: Option<&Boost>, speed: u32, v_dot_air: u32) -> String {
+    let Some(b) = b else { return String::new() };
+    let pick = |v: &[f64; 3]| format!("select(select({}, {}, k == 1u), {}, k == 0u)", l(v[2]), l(v[1]), l(v[0]));
+    let top = (b.speeds - 1) as f64;
+    let mut s = String::new();
+    if b.manual {
+        let _ = writeln!(s, "    var bs = clamp(g({speed}u), 0.0, {});", l(top));
+    } else {
+        let sw = |i: &str| format!("select({}, {}, {i} == 0u)", l(b.switch_pressure[1]), l(b.switch_pressure[0]));
+        let _ = writeln!(
+            s,
+            "    var bs = g({speed}u);\n    if bs < {top} && p_amb < {up} - {hy} {{ bs += 1.0; }}\n    if bs > 0.0 && p_amb > {down} + {hy} {{ bs -= 1.0; }}",
+            top = l(top),
+            up = sw("u32(bs)"),
+            down = sw("(u32(bs) - 1u)"),
+            hy = l(b.hysteresis)
+        );
+    }
+    let _ = writeln!(s, "    put({speed}u, bs);\n    let k = u32(bs);");
+    let _ = writeln!(s, "    map = tmap * (({} - 1.0) / {} * rpm + 1.0);", pick(&b.mul), pick(&b.rated_rpm));
+    if !b.no_clip {
+        let limit =
+            if b.takeoff { format!("select({}, {}, thr > 0.98)", pick(&b.rated_map), pick(&b.takeoff_map)) } else { pick(&b.rated_map) };
+        let _ = writeln!(s, "    map = min(map, {limit});");
+    }
+    if b.loss_factor > 0.0 {
+        let _ = writeln!(
+            s,
+            "    boost_loss = tmap * g({v_dot_air}u) * 1.414 / 0.414 * (pow(map / tmap, 0.414 / 1.414) - 1.0) * {} / 745.7;",
+            l(b.loss_factor)
+        );
+    }
+    s
 }
 
 impl Gen<'_> {
@@ -45,6 +83,7 @@ impl Gen<'_> {
             EngineKind::Piston(pi) => {
                 let (q, qs) = (&pi.p, &pi.s);
                 let me = self.kernel_table(&q.mixture_efficiency, "m_dot_fuel / m_dot_air", "0.0");
+                let boost = boost_code(q.boost.as_ref(), qs.boost_speed, qs.v_dot_air);
                 let _ = write!(
                     s,
                     "    let p_amb = g(B_P_PSF) * 47.88;
@@ -71,11 +110,14 @@ impl Gen<'_> {
     if {lag} > dt {{ dmap *= dt / {lag}; }}
     tmap -= dmap;
     let pmep = (tmap - p_amb) * {ve};
-    let map = tmap;
+    var map = tmap;
+    var boost_loss = 0.0;
+{boost}
     var mratio = {cr};
     if map >= 1.0 {{ mratio = min(p_amb / map, {cr}); }}
     let ve_r = (1.3 - 1.0) / 1.3 + ({cr} - mratio) / (1.3 * ({cr} - 1.0));
     let v_dot_air = {disp} * (rpm / 60.0) / 2.0 * {ve} * ve_r;
+    put({vdot}u, v_dot_air);
     let m_dot_air = v_dot_air * map / (287.3 * t_amb);
     var m_dot_fuel = m_dot_air * (1.3 * g({mix}u) * 101325.0 / p_amb) / 14.7;
     var ffl = m_dot_fuel * 2.2046;
@@ -94,7 +136,7 @@ impl Gen<'_> {
         if rpm < {srpm} {{ kt = 1.0 - rpm / {srpm}; }}
         ihp = {storque} * kt * g({sgain}u) * max(rpm, 1.0) / 5252.0;
     }}
-    let hp = ihp + (pmep + fmep) * {disp} * rpm / ({cyc} * 22371.0);
+    let hp = ihp + (pmep + fmep) * {disp} * rpm / ({cyc} * 22371.0) - boost_loss;
     if ihp < 0.125 {{ running = false; }}
     put({tmap}u, tmap);
     put({run}u, flag(running));
@@ -138,6 +180,7 @@ impl Gen<'_> {
                     php = qs.power_hp,
                     mappa = qs.map_pa,
                     mapin = qs.map_inhg,
+                    vdot = qs.v_dot_air,
                 );
             }
             EngineKind::Turboprop(t) => {

@@ -5,7 +5,9 @@
 use super::super::engine_files::{PistonAst, PropTableAst, PropellerAst, TurbopropAst};
 use super::builder::Builder;
 use super::engine_names::{engine_prop, indexed};
-use crate::fdm::ir::{KernelTable, PistonParams, PistonSlots, PropellerParams, PropellerSlots, Slot, TurbopropParams, TurbopropSlots};
+use crate::fdm::ir::{
+    Boost, KernelTable, PistonParams, PistonSlots, PropellerParams, PropellerSlots, Slot, TurbopropParams, TurbopropSlots,
+};
 
 /// JSBSim's unit constants (FGJSBBase).
 pub const INHG_TO_PA: f64 = 3386.38;
@@ -45,6 +47,8 @@ pub(super) fn define_piston_slots(bld: &mut Builder, i: usize, mixture: [u32; 2]
         mixture_cmd: mixture[0],
         mixture_pos: mixture[1],
         starter_gain: bld.define(&p("starter-norm"), 1.0),
+        boost_speed: bld.define(&p("boost-speed"), 0.0),
+        v_dot_air: bld.internal("piston air flow of the last frame (m3/s)", 0.0),
     }
 }
 
@@ -200,7 +204,59 @@ pub(super) fn piston_params(p: &PistonAst) -> PistonParams {
         starter_rpm: p.numbers.get("starter-rpm").copied().filter(|v| *v >= 0.0).unwrap_or(2.0 * idle_rpm),
         starter_torque: p.numbers.get("starter-torque").copied().filter(|v| *v >= 0.0).unwrap_or(0.4 * max_hp),
         mixture_efficiency: mixture,
+        boost: boost(p),
     }
+}
+
+/// FGPiston's standard pressure (psf) at `altitude` (ft), its polynomial up to 100,000 ft.
+pub fn std_pressure_100k(altitude: f64) -> f64 {
+    let a = altitude.min(100_000.0);
+    let c = [2116.217, -7.648932746e-2, 1.0925498604e-6, -7.1135726027e-12, 1.7470331356e-17];
+    c.iter().rev().fold(0.0, |acc, k| acc * a + k)
+}
+
+/// The supercharger of a piston file, as FGPiston's constructor sets it up: a speed with a
+/// missing or non-positive rated boost or power, or a rated altitude below the previous
+/// speed's, is dropped with the ones after it.
+fn boost(p: &PistonAst) -> Option<Boost> {
+    const PSF_TO_PA: f64 = 47.88;
+    const PSI_TO_PA: f64 = 6895.0;
+    let n = |k: &str, d: f64| *p.numbers.get(k).unwrap_or(&d);
+    let mut speeds = (n("numboostspeeds", 0.0) as usize).min(3);
+    let rated_boost: Vec<f64> = (1..=3).map(|i| n(&format!("ratedboost{i}"), 0.0)).collect();
+    let rated_power: Vec<f64> = (1..=3).map(|i| n(&format!("ratedpower{i}"), 0.0)).collect();
+    let rated_rpm: Vec<f64> = (1..=3).map(|i| n(&format!("ratedrpm{i}"), 2500.0)).collect();
+    let rated_alt: Vec<f64> = (1..=3).map(|i| n(&format!("ratedaltitude{i}"), 0.0)).collect();
+    let takeoff_boost = n("takeoffboost", 0.0);
+    let mut b = Boost {
+        speeds: 0,
+        manual: n("boostmanual", 0.0) as i64 == 1,
+        no_clip: n("boostoverride", 0.0) as i64 == 1,
+        takeoff: takeoff_boost > rated_boost[0],
+        loss_factor: n("boost-loss-factor", 0.0),
+        rated_map: [100_000.0; 3],
+        takeoff_map: [100_000.0; 3],
+        mul: [1.0; 3],
+        rated_rpm: [rated_rpm[0], rated_rpm[1], rated_rpm[2]],
+        switch_pressure: [0.0; 2],
+        hysteresis: 0.0,
+    };
+    for i in 0..speeds {
+        if rated_boost[i] <= 0.0 || rated_power[i] <= 0.0 || rated_alt[i] < 0.0 || (i > 0 && rated_alt[i] < rated_alt[i - 1]) {
+            speeds -= 1;
+            break;
+        }
+        if i + 1 < speeds {
+            // No switch altitude is read from the file: JSBSim puts it 1,000 ft above the rating.
+            b.switch_pressure[i] = std_pressure_100k(rated_alt[i] + 1000.0) * PSF_TO_PA;
+            b.hysteresis = 1000.0;
+        }
+        b.rated_map[i] = STANDARD_PRESSURE_PA + rated_boost[i] * PSI_TO_PA;
+        b.takeoff_map[i] = if b.takeoff { b.rated_map[i] + (takeoff_boost - rated_boost[0]) * PSI_TO_PA } else { b.rated_map[i] };
+        b.mul[i] = b.rated_map[i] / (std_pressure_100k(rated_alt[i]) * PSF_TO_PA);
+    }
+    b.speeds = speeds;
+    (speeds > 0).then_some(b)
 }
 
 fn kernel_table(t: &PropTableAst) -> KernelTable {
@@ -242,5 +298,17 @@ pub(super) fn propeller_params(p: &PropellerAst, sense: f64, p_factor: f64, roll
         ct_mach: table("CT_MACH"),
         cp_mach: table("CP_MACH"),
         roll,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_standard_pressure_polynomial() {
+        assert_eq!(std_pressure_100k(0.0), 2116.217);
+        // The 1976 atmosphere gives 1760.9 psf at 5,000 ft; the polynomial is FGPiston's.
+        assert!((std_pressure_100k(5000.0) - 1760.9).abs() < 1.0, "{}", std_pressure_100k(5000.0));
     }
 }
