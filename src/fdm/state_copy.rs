@@ -100,6 +100,17 @@ pub fn copy_state(batch: &mut Batch, inst: usize, now: &Frame, prev: &Frame, pre
             batch.set(t.s.phase, inst, crate::fdm::turboprop::RUN as f32);
             batch.set(t.s.cutoff, inst, 0.0);
         }
+        // A piston's lagged throttle pressure is not exposed: it is the manifold pressure
+        // (map-pa) less the supercharger's boost at this rpm (exact below the rated pressure).
+        if let (crate::fdm::ir::EngineKind::Piston(p), Some(pr)) = (&e.kind, &e.thruster.propeller) {
+            let map = batch.get(p.s.map_pa, inst) as f64;
+            let factor = p.p.boost.as_ref().map_or(1.0, |bo| {
+                let k = (batch.get(p.s.boost_speed, inst) as usize).min(bo.speeds - 1);
+                let rpm = batch.get(pr.s.rpm, inst) as f64 * pr.p.gear_ratio;
+                (bo.mul[k] - 1.0) / bo.rated_rpm[k] * rpm + 1.0
+            });
+            batch.set(p.s.tmap, inst, (map / factor) as f32);
+        }
         let pps_name = &model.slots[e.slots.fuel_flow_pps as usize].name;
         if let Some(pps) = now.get(pps_name) {
             batch.set(e.slots.fuel_flow_pph, inst, (*pps * 3600.0) as f32);

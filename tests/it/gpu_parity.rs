@@ -114,8 +114,8 @@ fn one_frame_of_every_matched_aircraft() {
 }
 
 /// The piston engine, turboprop and propeller kernels (fixed pitch: c172p; constant speed on
-/// two piston engines: c310; two turboprops: DHC6), one frame of perturbed lanes at a
-/// condition each can fly. The propulsion
+/// two piston engines: c310; two turboprops: DHC6; four supercharged engines: Boeing314), one
+/// frame of perturbed lanes at a condition each can fly. The propulsion
 /// moments agree within 1e-5; the rotational floor is 0.05 rad/s², not the jets' 0.01: the
 /// aerodynamic pitching moment differs by f32 rounding (about 1e-6 of q̄Sc̄ on every
 /// aircraft: 0.02 lbf·ft on the c172p, 2.7 on the global5000), which a light aircraft's
@@ -126,10 +126,11 @@ fn one_frame_of_propeller_aircraft() {
     if common::jsbsim_root_or_skip("one_frame_of_propeller_aircraft").is_none() {
         return;
     }
-    let bad: Vec<String> = [ic_at("c172p", 2000.0, 0.141), ic_at("c310", 4000.0, 0.15), ic_at("DHC6", 10000.0, 0.25)]
-        .iter()
-        .filter_map(|ic| one_frame_errors(&ctx, ic, 0.05))
-        .collect();
+    let bad: Vec<String> =
+        [ic_at("c172p", 2000.0, 0.141), ic_at("c310", 4000.0, 0.15), ic_at("DHC6", 10000.0, 0.25), ic_at("Boeing314", 4000.0, 0.15)]
+            .iter()
+            .filter_map(|ic| one_frame_errors(&ctx, ic, 0.05))
+            .collect();
     assert!(bad.is_empty(), "{bad:#?}");
 }
 
