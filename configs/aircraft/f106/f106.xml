@@ -3,7 +3,7 @@
   F-106-class tailless-delta stand-in for ftma (JSBSim aircraft format).
 
   THIS IS NOT AN F-106 MODEL. No public F-106 simulation, aerodynamic database or JSBSim/DAVE-ML
-  model exists (see /work/shared/reference/aircraft-data.md section 2; the F-106B stability
+  model exists (see shared/reference/aircraft-data.md section 2; the F-106B stability
   derivatives of Teper, NASA CR-96008, 1969, were not obtainable). This file is an openly labelled
   derivative build-up for a 60-degree tailless delta of the F-106's public size, weight and
   thrust, with a conventional (non-FBW) control system: stick -> elevons (15 deg of symmetric

@@ -3,7 +3,7 @@
   X-31A-class canard-delta stand-in for ftma (JSBSim aircraft format).
 
   THIS IS NOT AN X-31A MODEL. No public X-31 aerodynamic database, inertia data or control-law
-  description exists (see /work/shared/reference/aircraft-data.md). This file is an openly labelled
+  description exists (see shared/reference/aircraft-data.md). This file is an openly labelled
   surrogate with the X-31A's public geometry, weight and engine rating, aerodynamics re-referenced
   from NASA's public F-16 tables, and a fly-by-wire law of the X-31's published KIND (pitch-rate /
   AoA command with an AoA limiter, roll-rate command). Written for ftma; no JSBSim aircraft,
@@ -295,7 +295,7 @@
 
  <!--
    AERODYNAMICS. Every table below is a NESC F-16 table copied from
-   /work/shared/data/nesc-f16/F16_aero.dml (NASA/TM-2015-218675 check-case model; Stevens &amp; Lewis
+   shared/data/nesc-f16/F16_aero.dml (NASA/TM-2015-218675 check-case model; Stevens &amp; Lewis
    after NASA TP-1538; moment reference 35 % MAC; body axes). Tables were transposed so that rows
    are alpha (deg) and columns the DML's first breakpoint (elevator deg or beta deg); no value was
    changed. Re-referencing to the X-31 geometry:

@@ -3,14 +3,14 @@
   J75-P-17-class afterburning turbojet for the F-106-class stand-in.
   Written for ftma (not derived from any JSBSim engine file).
   Ratings (public): J75-P-17 about 7,800 kgf = 17,200 lbf dry (aviastar.org) and 24,500 lbf
-  with afterburner (FAS, aerocorner): /work/shared/reference/aircraft-data.md section 2.
+  with afterburner (FAS, aerocorner): shared/reference/aircraft-data.md section 2.
   Assumed (not data): bypass ratio 0 (turbojet; JSBSim spool rate 90/3 = 30 %/s), TSFC 0.79 dry and
   2.15 with afterburner (typical 1950s two-spool turbojet figures; they only set the fuel burn),
   idle N1/N2 30/60 %. A turbojet's thrust lapse differs a little from the F100's; the F100-shaped
   S&amp;L tables are used for lack of a public J75 deck.
   The three thrust tables below are NOT JSBSim data. They are the public Stevens &amp; Lewis
   F-16 (F100-class) thrust tables from NASA's DAVE-ML check-case package
-  (/work/shared/data/nesc-f16/F16_prop.dml: T_IDLE, T_MIL, T_MAX as functions of Mach 0-1.0 and
+  (shared/data/nesc-f16/F16_prop.dml: T_IDLE, T_MIL, T_MAX as functions of Mach 0-1.0 and
   altitude 0-50,000 ft; NASA/TM-2015-218675, after Stevens &amp; Lewis, Aircraft Control and
   Simulation, 2nd ed., 2003), re-normalised for JSBSim's FGTurbine model:
     JSBSim computes  idle = milthrust * IdleThrust(M,h)

@@ -3,13 +3,13 @@
   F404-GE-400-class afterburning turbofan for the X-31A-class stand-in.
   Written for ftma (not derived from any JSBSim engine file).
   Ratings (public): F404-GE-400 about 10,700 lbf dry (47.6 kN) and 16,000 lbf with afterburner
-  (71.2 kN): see /work/shared/reference/aircraft-data.md section 1.
+  (71.2 kN): see shared/reference/aircraft-data.md section 1.
   Assumed (not data): bypass ratio 0.34 (F404 published value, used here only for JSBSim's spool
   rate 90/(BPR+3) %/s), TSFC 0.81 lb/lbf/h dry and 1.74 with afterburner (order of magnitude of
   published F404 figures; they only set the fuel burn), idle N1/N2 30/60 %.
   The three thrust tables below are NOT JSBSim data. They are the public Stevens &amp; Lewis
   F-16 (F100-class) thrust tables from NASA's DAVE-ML check-case package
-  (/work/shared/data/nesc-f16/F16_prop.dml: T_IDLE, T_MIL, T_MAX as functions of Mach 0-1.0 and
+  (shared/data/nesc-f16/F16_prop.dml: T_IDLE, T_MIL, T_MAX as functions of Mach 0-1.0 and
   altitude 0-50,000 ft; NASA/TM-2015-218675, after Stevens &amp; Lewis, Aircraft Control and
   Simulation, 2nd ed., 2003), re-normalised for JSBSim's FGTurbine model:
     JSBSim computes  idle = milthrust * IdleThrust(M,h)
