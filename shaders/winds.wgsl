@@ -59,14 +59,15 @@ fn turb_zero() {
 
 fn winds(dt: f32) {
     let severity = g(B_TURB_SEVERITY);
-    if g(B_TURB_TYPE) != WINDS_MILSPEC {
+    // Off (the usual case) before any of the frame's work.
+    if g(B_TURB_TYPE) != WINDS_MILSPEC || severity == 0.0 {
         turb_zero();
         return;
     }
     let c = frame_dcm;
     let wind = g3(B_WIND_N, B_WIND_E, B_WIND_D) + g3(B_GUST_N, B_GUST_E, B_GUST_D);
     let v = length(g3(B_U, B_V, B_W) - mulv(c, wind));
-    if severity == 0.0 || v == 0.0 {
+    if v == 0.0 {
         turb_zero();
         return;
     }

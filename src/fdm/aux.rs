@@ -57,7 +57,8 @@ pub fn auxiliary(l: &mut Lane, m: &Metrics) {
         }
         l.s(b::PSIW, psiw);
     }
-    let aero = l.v3([b::U, b::V, b::W]) - dcm_n2b(quat(l)) * wind;
+    let c = dcm_n2b(quat(l));
+    let aero = l.v3([b::U, b::V, b::W]) - c * wind;
     let (u, v, w) = (aero.x, aero.y, aero.z);
     let (p, q, r) = (l.g(b::P), l.g(b::Q), l.g(b::R));
     let turb_pqr = l.v3([b::P_TURB, b::Q_TURB, b::R_TURB]);
@@ -155,7 +156,7 @@ pub fn auxiliary(l: &mut Lane, m: &Metrics) {
     // Height over span: the aerodynamic reference point's height above the CG.
     let cg = l.v3([b::CG_X, b::CG_Y, b::CG_Z]);
     let rp = structural_to_body(l.v3([b::ARP_X, b::ARP_Y, b::ARP_Z]), cg);
-    let rp_down = (dcm_n2b(quat(l)).transpose() * rp).z;
+    let rp_down = (c.transpose() * rp).z;
     let agl = l.g(b::H_AGL_FT);
     let span = l.g(b::BW);
     if span > 0.0 {

@@ -10,7 +10,7 @@ use crate::fdm::ir::PistonParams;
 pub const PSF_TO_PA: f64 = 47.88;
 pub const INHG_TO_PA: f64 = 3386.38;
 const R_AIR: f64 = 287.3;
-const FT_TO_M: f64 = 0.3048;
+pub const FT_TO_M: f64 = 0.3048;
 /// Horsepower to ft·lbf/s.
 pub const HP_TO_FTLBS: f64 = 550.0;
 
@@ -187,21 +187,26 @@ mod tests {
         }
     }
 
-    #[test]
-    fn full_throttle_at_sea_level_gives_about_rated_power() {
-        let p = io320();
-        let i = PistonInputs {
+    /// Full throttle and a normal mixture in a standard sea-level atmosphere.
+    fn sea_level(magnetos: f64, rpm: f64) -> PistonInputs {
+        PistonInputs {
             p_amb: 101_325.0,
             p_total: 101_325.0,
             t_amb: 288.15,
             throttle: 1.0,
             mixture: 0.87,
-            magnetos: 3.0,
+            magnetos,
             starter: false,
             starter_gain: 1.0,
             starved: false,
-            rpm: 2700.0,
-        };
+            rpm,
+        }
+    }
+
+    #[test]
+    fn full_throttle_at_sea_level_gives_about_rated_power() {
+        let p = io320();
+        let i = sea_level(3.0, 2700.0);
         let mut st = PistonState { tmap: 101_325.0, running: true, fuel_flow_lbs: 0.01, boost_speed: 0.0, v_dot_air: 0.0 };
         let mut out = piston(&p, &mut st, &i, 0.5);
         for _ in 0..40 {
@@ -254,18 +259,7 @@ mod tests {
     #[test]
     fn no_spark_stops_the_engine() {
         let p = io320();
-        let i = PistonInputs {
-            p_amb: 101_325.0,
-            p_total: 101_325.0,
-            t_amb: 288.15,
-            throttle: 1.0,
-            mixture: 0.87,
-            magnetos: 0.0,
-            starter: false,
-            starter_gain: 1.0,
-            starved: false,
-            rpm: 2000.0,
-        };
+        let i = sea_level(0.0, 2000.0);
         let mut st = PistonState { tmap: 101_325.0, running: true, fuel_flow_lbs: 0.01, boost_speed: 0.0, v_dot_air: 0.0 };
         let out = piston(&p, &mut st, &i, 1.0 / 120.0);
         assert!(!st.running);

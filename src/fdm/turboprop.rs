@@ -6,6 +6,7 @@
 //! (a frame with dt = 0) the engine gives no power, as JSBSim's does.
 
 use crate::fdm::ir::TurbopropParams;
+use crate::fdm::turbine::seek;
 
 /// The engine's phases, as JSBSim numbers them in ftma's phase slot.
 pub const OFF: f64 = 0.0;
@@ -43,16 +44,6 @@ pub struct TurbopropInputs {
     pub power_vc: f64,
     /// The propeller's torque of the last frame (lbf·ft), for the limiter.
     pub torque: f64,
-}
-
-fn seek(v: f64, target: f64, accel: f64, decel: f64, dt: f64) -> f64 {
-    if v > target {
-        (v - dt * decel).max(target)
-    } else if v < target {
-        (v + dt * accel).min(target)
-    } else {
-        v
-    }
 }
 
 /// JSBSim's exponential seek toward `target` with time constants (s) up and down.
@@ -122,7 +113,7 @@ pub fn turboprop(p: &TurbopropParams, st: &mut TurbopropState, i: &TurbopropInpu
     let delay = p.idle_max_delay;
     if st.phase == OFF {
         st.running = false;
-        st.fuel_flow_pph = seek(st.fuel_flow_pph, 0.0, 800.0, 800.0, dt);
+        st.fuel_flow_pph = seek(st.fuel_flow_pph as f32, 0.0, 800.0, 800.0, dt as f32) as f64;
         st.n1 = exp_seek(st.n1, i.qbar / 15.0, delay * 2.5, delay * 5.0, dt);
         return if i.rpm > 5.0 { -0.012 } else { 0.0 };
     }

@@ -75,14 +75,15 @@ fn zero(l: &mut Lane) {
 /// Runs the turbulence for one lane with time step `dt` (s) and the batch's `seed`.
 pub fn winds(l: &mut Lane, dt: f32, seed: u32) {
     let severity = l.g(b::TURB_SEVERITY);
-    if l.g(b::TURB_TYPE) != MILSPEC {
+    // Off (the usual case) before any of the frame's work.
+    if l.g(b::TURB_TYPE) != MILSPEC || severity == 0.0 {
         zero(l);
         return;
     }
     let c = dcm_n2b(quat(l));
     let wind = l.v3([b::WIND_N, b::WIND_E, b::WIND_D]) + l.v3([b::GUST_N, b::GUST_E, b::GUST_D]);
     let v = (l.v3([b::U, b::V, b::W]) - c * wind).length();
-    if severity == 0.0 || v == 0.0 {
+    if v == 0.0 {
         zero(l);
         return;
     }

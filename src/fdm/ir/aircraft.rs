@@ -212,9 +212,4 @@ impl Engine {
             EngineKind::Piston(_) | EngineKind::Turboprop(_) => None,
         }
     }
-
-    /// A turbine with a `direct` thruster: what the GPU kernels fly.
-    pub fn is_direct_turbine(&self) -> bool {
-        self.turbine().is_some() && self.thruster.propeller.is_none()
-    }
 }

@@ -212,19 +212,15 @@ impl Model {
 
     /// The (command, position) slot pairs FGFCS copies before the channels run: each
     /// engine's throttle, a piston's mixture, a propeller's advance and feather.
-    pub fn engine_command_pairs(&self) -> Vec<(Slot, Slot)> {
-        let mut v = Vec::new();
-        for e in &self.engines {
-            v.push((e.slots.throttle_cmd, e.slots.throttle_pos));
-            if let EngineKind::Piston(p) = &e.kind {
-                v.push((p.s.mixture_cmd, p.s.mixture_pos));
-            }
-            if let Some(p) = &e.thruster.propeller {
-                v.push((p.s.advance_cmd, p.s.advance_pos));
-                v.push((p.s.feather_cmd, p.s.feather_pos));
-            }
-        }
-        v
+    pub fn engine_command_pairs(&self) -> impl Iterator<Item = (Slot, Slot)> + '_ {
+        self.engines.iter().flat_map(|e| {
+            let mixture = match &e.kind {
+                EngineKind::Piston(p) => Some((p.s.mixture_cmd, p.s.mixture_pos)),
+                _ => None,
+            };
+            let prop = e.thruster.propeller.as_ref().map(|p| [(p.s.advance_cmd, p.s.advance_pos), (p.s.feather_cmd, p.s.feather_pos)]);
+            std::iter::once((e.slots.throttle_cmd, e.slots.throttle_pos)).chain(mixture).chain(prop.into_iter().flatten())
+        })
     }
 
     /// All ops in execution order (FCS, propulsion functions, aerodynamics functions).

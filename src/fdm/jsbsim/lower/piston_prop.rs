@@ -8,11 +8,10 @@ use super::engine_names::{engine_prop, indexed};
 use crate::fdm::ir::{
     Boost, KernelTable, PistonParams, PistonSlots, PropellerParams, PropellerSlots, Slot, TurbopropParams, TurbopropSlots,
 };
+use crate::fdm::piston::{FT_TO_M, INHG_TO_PA, PSF_TO_PA};
 
-/// JSBSim's unit constants (FGJSBBase).
-pub const INHG_TO_PA: f64 = 3386.38;
+/// JSBSim's unit constant (FGJSBBase); the others are the piston kernel's.
 pub const IN3_TO_M3: f64 = 1.638706e-5;
-pub const FT_TO_M: f64 = 0.3048;
 /// FGPiston's standard pressure (Pa).
 pub const STANDARD_PRESSURE_PA: f64 = 101_320.73;
 
@@ -219,7 +218,6 @@ pub fn std_pressure_100k(altitude: f64) -> f64 {
 /// missing or non-positive rated boost or power, or a rated altitude below the previous
 /// speed's, is dropped with the ones after it.
 fn boost(p: &PistonAst) -> Option<Boost> {
-    const PSF_TO_PA: f64 = 47.88;
     const PSI_TO_PA: f64 = 6895.0;
     let n = |k: &str, d: f64| *p.numbers.get(k).unwrap_or(&d);
     let mut speeds = (n("numboostspeeds", 0.0) as usize).min(3);
