@@ -7,11 +7,16 @@ compare the trims, then fly 30 s with a small elevator doublet (-0.05 at 5 s, +0
 at 7 s) and a throttle step (+0.1 at 15 s, from JSBSim's trimmed throttle of engine 0), and
 compare the trajectories. The controls file sets the bare `fcs/throttle-cmd-norm`, which is
 engine 0's throttle only (JSBSim's meaning, and ftma's): a multi-engine aircraft flies on with
-throttles that differ. An aircraft without engines gets the doublet only.
+throttles that differ. An aircraft without engines gets the doublet only. `--init-prop` sets
+the same properties in both before the trim (a host property is created in both). `--trim none`
+flies both from the untrimmed IC (an aircraft that cannot trim, such as a rocket, whose engines
+do not run while a trim suspends the integration), engine 0's throttle at `--throttle` from 0 s.
 Prints one JSON object; exit 0 when every tolerance holds, 1 otherwise, 2 on a failure to run.
 
     python scripts/compare_jsbsim.py --aircraft f16 [--ftma target/release/ftma] [--keep DIR]
     python scripts/compare_jsbsim.py --aircraft c172p --altitude-ft 2000 --vc-kts 90 --gamma-deg 3
+    python scripts/compare_jsbsim.py --aircraft X15 --altitude-ft 40000 --mach 0.78 --trim none \
+        --throttle 0.8 --init-prop propulsion/tank/contents-lbs=9470 --init-prop propulsion/tank[1]/contents-lbs=8236
 """
 
 from __future__ import annotations
@@ -67,6 +72,14 @@ def main() -> int:
     ap.add_argument("--lat-deg", default=None)
     ap.add_argument("--lon-deg", default=None)
     ap.add_argument("--heading-deg", default=None)
+    ap.add_argument("--init-prop", action="append", default=[], metavar="NAME=VALUE",
+                    help="a property set before the trim in both (repeatable; one the aircraft reads "
+                         "and nothing defines is created in both: a host property)")
+    ap.add_argument("--trim", choices=["full", "none"], default="full",
+                    help="none: no trim in either; both fly from the untrimmed IC (for an aircraft "
+                         "that cannot trim, a rocket), the throttle starting at --throttle")
+    ap.add_argument("--throttle", type=float, default=None,
+                    help="with --trim none: engine 0's throttle from t = 0 (the step adds 0.1 at 15 s)")
     ap.add_argument("--duration", default="30")
     ap.add_argument("--keep", help="directory to keep the CSV files in")
     a = ap.parse_args()
@@ -79,20 +92,27 @@ def main() -> int:
     for opt in ("gamma_deg", "lat_deg", "lon_deg", "heading_deg"):
         if getattr(a, opt) is not None:
             ic.append(f"--{opt.replace('_', '-')}={getattr(a, opt)}")
-    out: dict = {"aircraft": a.aircraft, "ic": ic[2:]}
-    try:
-        jt = json.loads(run([a.python, ORACLE, "trim", *ic, "--json"]))
-        ft = json.loads(run([a.ftma, "trim", *ic, "--json"]))
-    except RuntimeError as e:
-        print(json.dumps({"aircraft": a.aircraft, "error": str(e)}))
-        return 2
-    trim = {
-        "alpha_deg": abs(ft["alpha_deg"] - jt["alpha_deg"]),
-        "throttle": max((abs(x - y) for x, y in zip(ft["throttle_cmd"], jt["throttle_cmd"])), default=0.0),
-        "pitch_trim": abs(ft["pitch_trim_cmd"] - jt["pitch_trim_cmd"]),
-    }
-    out["trim"] = {"ftma": {k: ft[k] for k in ("alpha_deg", "throttle_cmd", "pitch_trim_cmd")}, "jsbsim": {k: jt[k] for k in ("alpha_deg", "throttle_cmd", "pitch_trim_cmd")}, "diff": trim}
-    thr = jt["throttle_cmd"][0] if jt["throttle_cmd"] else None  # engine 0's; None: no engine
+    ic += [f"--init-prop={p}" for p in a.init_prop]
+    out: dict = {"aircraft": a.aircraft, "ic": ic[2:], "trim_mode": a.trim}
+    if a.trim == "none":
+        # No trim: both fly from the same untrimmed IC; engine 0's throttle as given.
+        ic.append("--trim=none")
+        trim = {k: 0.0 for k in TRIM_TOL}
+        thr = a.throttle
+    else:
+        try:
+            jt = json.loads(run([a.python, ORACLE, "trim", *ic, "--json"]))
+            ft = json.loads(run([a.ftma, "trim", *ic, "--json"]))
+        except RuntimeError as e:
+            print(json.dumps({"aircraft": a.aircraft, "error": str(e)}))
+            return 2
+        trim = {
+            "alpha_deg": abs(ft["alpha_deg"] - jt["alpha_deg"]),
+            "throttle": max((abs(x - y) for x, y in zip(ft["throttle_cmd"], jt["throttle_cmd"])), default=0.0),
+            "pitch_trim": abs(ft["pitch_trim_cmd"] - jt["pitch_trim_cmd"]),
+        }
+        out["trim"] = {"ftma": {k: ft[k] for k in ("alpha_deg", "throttle_cmd", "pitch_trim_cmd")}, "jsbsim": {k: jt[k] for k in ("alpha_deg", "throttle_cmd", "pitch_trim_cmd")}, "diff": trim}
+        thr = jt["throttle_cmd"][0] if jt["throttle_cmd"] else None  # engine 0's; None: no engine
     d = a.keep or tempfile.mkdtemp(prefix="ftma-cmp-")
     os.makedirs(d, exist_ok=True)
     # File names from the aircraft's name (a path's stem), so a path does not leak into them.

@@ -390,7 +390,12 @@ def init_and_trim(fdm, jsbsim, ac, alt_ft, mach, lat, lon, psi, gamma,
     init_props = set_steady_wind(fdm, init_props, psi, gamma)
     for name, val in init_props:
         if not has_prop(fdm, name):
-            raise OracleError(f"--init-prop: unknown property {name!r} for {ac.label}", EXIT_USAGE)
+            # A property the model reads but nothing defines (one FlightGear would provide,
+            # e.g. systems/radar/range): create it, as ftma's --init-prop defines it, so that
+            # run_ic can evaluate the functions that read it.
+            log(f"--init-prop: {name!r} is not defined by {ac.label}; creating it (a host property)")
+            fdm.get_property_manager().get_node(name, True).set_double_value(val)
+            continue
         fdm[name] = val
     try:
         ok = fdm.run_ic()
@@ -971,7 +976,8 @@ def add_common(p):
                    help="full = simulation/do_simple_trim 1, longitudinal = 0, none = "
                         "run_ic + engines running only (default: full)")
     p.add_argument("--init-prop", action="append", default=[], metavar="NAME=VALUE",
-                   help="property set after load, before run_ic/trim (repeatable)")
+                   help="property set after load, before run_ic/trim (repeatable); one the "
+                        "model does not define (a host property FlightGear would provide) is created")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -10,6 +10,9 @@ For each ROOT/aircraft/NAME/NAME.xml (ROOT = the jsbsim package's data, or $JSBS
      read_reset); else a stated cruise chosen by its propulsion (STATED, propulsion_class),
      or an entry of OVERRIDES where that class rule is clearly wrong for the aircraft.
    - "fixed": the paper's 8,000 ft / Mach 0.6.
+   A condition may carry init props (`init_props`, e.g. gear up); an aircraft that reads
+   properties FlightGear provides has them in HOST_PROPS, defined at both conditions. Both are
+   passed as `--init-prop NAME=VALUE` to ftma (check, trim), the oracle and compare_jsbsim.py.
    At each: the full trim in ftma (`ftma trim --json`, only when it loads) and in JSBSim
    (`jsbsim_oracle.py trim --json`, for every aircraft); when both trim, `compare_jsbsim.py`
    (30 s with an elevator doublet and a throttle step on engine 0: the bare
@@ -263,6 +266,10 @@ STATED_WHY = {
     "glider": "no engine; a 3° glide, as level flight needs thrust",
 }
 
+# Init props of a condition (`init_props`, passed as `--init-prop NAME=VALUE` to ftma, the
+# oracle and compare_jsbsim.py).
+GEAR_UP = {"gear/gear-cmd-norm": 0.0}
+
 # Aircraft whose class rule is clearly wrong: (condition, one-line reason).
 OVERRIDES = {
     "t6texan2": ({"altitude_ft": 10000.0, "mach": 0.35},
@@ -277,8 +284,47 @@ OVERRIDES = {
             "a slow jet trainer (top speed ≈ 0.5 Mach here); JSBSim's model runs out of thrust at 0.6 and at 0.45, so a slow cruise"),
     "DHC6": ({"altitude_ft": 10000.0, "mach": 0.25},
              "the Twin Otter cruises at ≈ 160 kt TAS, well below the turboprop rule's ≈ 223 kt"),
-    "L410": ({"altitude_ft": 10000.0, "mach": 0.25},
-             "a commuter turboprop cruising at ≈ 165 kt TAS, below the turboprop rule's ≈ 223 kt"),
+    "L410": ({"altitude_ft": 10000.0, "mach": 0.25, "gamma_deg": -6.6523, "init_props": GEAR_UP},
+             "a commuter turboprop (≈ 165 kt TAS cruise, below the turboprop rule's ≈ 223 kt) whose "
+             "JSBSim engines do not run after propulsion/set-running (0 rpm, 0.5 lbf each at any "
+             "throttle), so it cannot hold level flight: a gear-up glide at the angle where drag "
+             "balances gravity (solved from JSBSim's accelerations; the full trim converges within "
+             "±0.002° of it), α 1.97°"),
+    "C130": ({"altitude_ft": 10000.0, "mach": 0.35, "gamma_deg": -5.798, "init_props": GEAR_UP},
+             "a T56 turboprop modelled as turbine_engine driving a propeller: JSBSim hands the "
+             "turbine's thrust to the propeller as power, so each propeller makes 6-28 lbf and "
+             "level flight is out of reach at any condition (a grid of 5,000-20,000 ft by Mach "
+             "0.25-0.5, gear up, fails); the turboprop cruise with gear up as a descent at the "
+             "angle the trim's 88 lbf of throttle authority can balance, α 0.53°, throttle 0.68"),
+    "B17": ({"altitude_ft": 3500.0, "vc_kts": 120.0, "init_props": GEAR_UP},
+            "propulsion/set-running sets full-rich mixture, at which the R-1820s make ≈ 530 of "
+            "their 1,200 hp (≈ 140 hp at 10,000 ft), so the B-17's 150-160 kt cruise is out of "
+            "reach; JSBSim's model trims gear up at 120 kt CAS from 3,000 to 4,500 ft (a grid of "
+            "1,000-15,000 ft by 100-180 kt CAS; gear down never trims), α 6.24°, throttle 0.80"),
+    "f104": ({"altitude_ft": 8000.0, "mach": 0.6, "init_props": GEAR_UP},
+             "the jet rule's 8,000 ft / M 0.6 with the gear up: with the gear down JSBSim's model "
+             "runs out of thrust (throttle 0.99), gear up it trims at α 5.14°, throttle 0.71"),
+    "fokker100": ({"altitude_ft": 25000.0, "mach": 0.7, "init_props": GEAR_UP},
+                  "an airliner cruising near Mach 0.72-0.75 at FL250-350; JSBSim's model does not "
+                  "trim at 8,000 ft / M 0.6, and trims gear up at 25,000 ft / M 0.5-0.7 (a grid of "
+                  "8,000-25,000 ft by M 0.5-0.7), α 0.49°, throttle 0.80"),
+    # Gliders: no engine, so the full trim's throttle has no authority and JSBSim's trim
+    # converges only where udot is already within 1e-3 ft/s², i.e. at the glide angle where
+    # drag balances gravity (±0.002°). γ is that angle, solved from JSBSim's accelerations
+    # (α, pitch trim and γ for udot = wdot = qdot = 0, as FGTrim evaluates them).
+    "SGS": ({"altitude_ft": 3000.0, "mach": 0.07, "gamma_deg": -2.7274},
+            "the glider rule's 3,000 ft / M 0.07 at the model's equilibrium glide angle, -2.73° "
+            "(L/D ≈ 21), not the rule's -3°: α 4.22°, pitch trim -0.098"),
+    "sgs126": ({"altitude_ft": 3000.0, "mach": 0.07, "gamma_deg": -2.2765},
+               "the glider rule's 3,000 ft / M 0.07 at the model's equilibrium glide angle, -2.28° "
+               "(L/D ≈ 25), not the rule's -3°: α 1.88°"),
+    "sgs233": ({"altitude_ft": 3000.0, "vc_kts": 55.0, "gamma_deg": -4.7459},
+               "the Schweizer 2-33 trainer; below 50 kt CAS the model's pitch trim saturates "
+               "(-0.96 at 50 kt, no equilibrium at the rule's ≈ 44 kt), so 55 kt CAS at its "
+               "equilibrium glide angle, -4.75°: α 2.53°, pitch trim -0.77"),
+    "minisgs": ({"altitude_ft": 3000.0, "vc_kts": 12.0, "gamma_deg": -2.0567},
+                "an 11-lb model glider (42 ft² wing): at the rule's ≈ 44 kt it would need α -8.7° "
+                "and a -15° dive; 12 kt CAS at its equilibrium glide angle, -2.06°: α 0.71°"),
     "J3Cub": ({"altitude_ft": 4000.0, "vc_kts": 65.0},
               "tops out near 75 kt: the propeller rule's ≈ 92 kt CAS is beyond it; 65 kt is its cruise"),
     "Camel": ({"altitude_ft": 4000.0, "vc_kts": 75.0},
@@ -297,6 +343,31 @@ OVERRIDES = {
                   "an animal (an electric 'engine' with a direct thruster), flying at tens of knots"),
     "F450": ({"altitude_ft": 1000.0, "vc_kts": 20.0},
              "a small quadcopter (no <engine>; external forces), not a glider"),
+}
+
+# Host properties: properties an aircraft reads that FlightGear provides and nothing in the
+# aircraft defines, so JSBSim's run_ic throws ("The property ... does not exist") and ftma's
+# check reports them unknown. The survey defines them, at every condition, as
+# `--init-prop NAME=VALUE` to both programs (the oracle creates an init prop the model does not
+# define; ftma's --init-prop defines it). Found by creating each property run_ic named until it
+# ran (JSBSim 1.3.3). Values: what FlightGear holds in flight with the system idle.
+HOST_PROPS: dict[str, tuple[dict[str, float], str]] = {
+    "dr1": ({"/sim/model/pushback/position-norm": 0.0, "/gear/gear/wow": 0.0,
+             "/sim/model/pushback/kp": 0.0, "/sim/model/pushback/ki": 0.0,
+             "/sim/model/pushback/kd": 0.0},
+            "the pushback system (Systems/pushback.xml): no tug (position 0), gear not on the "
+            "ground, PID gains 0"),
+    "fokker100": ({"/sim/model/pushback/position-norm": 0.0, "/gear/gear/wow": 0.0,
+                   "/sim/model/pushback/kp": 0.0, "/sim/model/pushback/ki": 0.0,
+                   "/sim/model/pushback/kd": 0.0},
+                  "the pushback system: no tug (position 0), gear not on the ground, PID gains 0"),
+    "f104": ({"systems/radar/range": 0.0}, "the radar range selector, 0"),
+    "L17": ({"fcs/flaps-pos-deg": 0.0}, "the flap position FlightGear writes: flaps up"),
+    "fokker50": ({"/controls/engines/engine/throttle": 0.0,
+                  "/controls/engines/engine[1]/throttle": 0.0},
+                 "FlightGear's throttle levers, which its EEC function multiplies into "
+                 "fcs/throttle-cmd-norm (so JSBSim's trim has no throttle authority); 0"),
+    "Pterosaur": ({"/controls/flight/wing-fold": 0.0}, "the wing-fold control: wings spread"),
 }
 
 FT_PER = {"FT": 1.0, "M": 3.280839895, "IN": 1.0 / 12.0, "KM": 3280.839895}
@@ -410,7 +481,16 @@ def condition_text(c: dict) -> str:
     s = f"{_ft(c['altitude_ft'])} ft / {speed_text(c)}"
     if c.get("gamma_deg"):
         s += f", γ {_g(c['gamma_deg'])}°"
+    if c.get("init_props"):
+        s += ", " + init_props_text(c["init_props"])
     return s
+
+
+def init_props_text(props: dict) -> str:
+    """'gear up' for GEAR_UP, else 'NAME=VALUE, ...'."""
+    if props == GEAR_UP:
+        return "gear up"
+    return ", ".join(f"{k}={_g(v)}" for k, v in props.items())
 
 
 def condition_from_reset(fname: str, r: dict) -> dict:
@@ -479,9 +559,18 @@ def num_arg(x: float) -> str:
     return f"{x:.10g}"
 
 
-def ic_args(c: dict) -> list[str]:
+def init_prop_args(props: dict) -> list[str]:
+    return [f"--init-prop={k}={num_arg(v)}" for k, v in props.items()]
+
+
+def host_props(name: str) -> dict:
+    return dict(HOST_PROPS[name][0]) if name in HOST_PROPS else {}
+
+
+def ic_args(c: dict, name: str | None = None) -> list[str]:
     """The initial-condition options, the same for ftma, the oracle and compare_jsbsim.py
-    (`--opt=value`, so a negative value is not read as an option)."""
+    (`--opt=value`, so a negative value is not read as an option): the condition's own init
+    props, then the aircraft's host properties (HOST_PROPS) when `name` is given."""
     out = [f"--altitude-ft={num_arg(c['altitude_ft'])}"]
     out.append(f"--vc-kts={num_arg(c['vc_kts'])}" if c.get("vc_kts") is not None
                else f"--mach={num_arg(c['mach'])}")
@@ -489,6 +578,9 @@ def ic_args(c: dict) -> list[str]:
                    ("heading_deg", "heading-deg")):
         if c.get(k):
             out.append(f"--{opt}={num_arg(c[k])}")
+    out += init_prop_args(c.get("init_props") or {})
+    if name is not None:
+        out += init_prop_args(host_props(name))
     return out
 
 
@@ -515,7 +607,7 @@ def new_group(cond: dict) -> dict:
 def run_condition(name: str, a, env: dict, loads, g: dict, deadline: float) -> None:
     """Trims in JSBSim and ftma and, when both trim, the comparison, at g['condition']."""
     t0 = time.monotonic()
-    icargs = ic_args(g["condition"])
+    icargs = ic_args(g["condition"], name)
     ic = ["--aircraft", name, *icargs]
     stage = "jsbsim trim"
     try:
@@ -577,13 +669,15 @@ def survey_one(name: str, a, root: str, env: dict) -> dict:
     r: dict = {"aircraft": name, "loads": None, "check": None, "reason_load": None,
                "features": {}, "engine_types": [e for e, _ in parts],
                "propulsion": {"class": propulsion_class(parts), "parts": [list(p) for p in parts]},
-               "timeout": None, "run_at": now_iso()}
+               "timeout": None, "run_at": now_iso(),
+               "host_props": host_props(name) or None}
     try:
         own = own_condition(root, name, parts)
     except OSError as e:
         own = {**FIXED, "source": "error", "text": f"no own condition ({e}): {FIXED['text']}"}
     try:
-        rc, so, se = run([a.ftma, "aircraft", "check", name], deadline, env)
+        rc, so, se = run([a.ftma, "aircraft", "check", name, *init_prop_args(host_props(name))],
+                         deadline, env)
         chk = parse_check(rc, so, se)
         r["check"] = chk
         r["loads"] = chk["loads"]
@@ -833,6 +927,16 @@ def write_md(path: str, meta: dict, results: list[dict]) -> None:
     L.append(f"Where the own condition is {fixed} itself (a jet without an airborne reset file), "
              "the own-condition row repeats the fixed condition's run.")
     L.append("")
+    L.append("**Host properties.** Some aircraft read properties that FlightGear provides and "
+             "nothing in the aircraft defines, so JSBSim's `run_ic` stops (\"The property ... "
+             "does not exist\"). At both conditions these are defined, with `--init-prop "
+             "NAME=VALUE`, in ftma (its check and trim) and in JSBSim (the oracle creates them "
+             "before `run_ic`):")
+    L.append("")
+    for name, (props, why) in sorted(HOST_PROPS.items(), key=lambda kv: kv[0].lower()):
+        L.append(f"- `{name}`: " + ", ".join(f"`{k}`={_g(v)}" for k, v in props.items())
+                 + f": {why}.")
+    L.append("")
     L.append(f"Regenerate with `{REGEN}` (it writes this file and `docs/aircraft-support.json`, "
              "which holds the raw results; `--only A,B` re-runs a few aircraft and merges them in).")
     L.append("")
@@ -980,7 +1084,9 @@ def main() -> int:
             "altitude_ft": float(ALT_FT), "mach": float(MACH), "timeout_s": a.timeout,
             "jobs": max(1, a.jobs), "trim_tol": TRIM_TOL, "fly_tol": FLY_TOL,
             "conditions": {"fixed": FIXED, "stated": STATED,
-                           "overrides": {k: {**c, "reason": why} for k, (c, why) in OVERRIDES.items()}},
+                           "overrides": {k: {**c, "reason": why} for k, (c, why) in OVERRIDES.items()},
+                           "host_props": {k: {"props": p, "reason": why}
+                                          for k, (p, why) in HOST_PROPS.items()}},
             "reruns": []}
 
     print(f"survey: {len(names)} aircraft, {meta['jobs']} jobs, {a.timeout:g} s each per condition",

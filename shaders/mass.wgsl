@@ -25,8 +25,30 @@ fn add6(a: Inertia6, b: Inertia6) -> Inertia6 {
     return Inertia6(a.d + b.d, a.o + b.o);
 }
 
+// A tank's own inertia (Ixx, Iyy, Izz) holding `c` lbs, twin of mass.rs `tank_own_inertia`:
+// law 1 = snowball (a = k), 2 = cylindrical grain (a = r², b = length, d = density),
+// 3 = end-burning grain (a = r², d = density).
+fn tank_own_inertia(law: u32, a: f32, b: f32, d: f32, c: f32) -> vec3<f32> {
+    let m = c * LB_TO_SLUG;
+    if law == 1u {
+        return vec3<f32>(m * a);
+    }
+    if law == 2u {
+        let inner2 = a - (m / d) / (3.14159265 * b);
+        let sum = (a + inner2) / 144.0;
+        let iyy = m * (3.0 * sum + b * b / 144.0) / 12.0;
+        return vec3<f32>(0.5 * m * sum, iyy, iyy);
+    }
+    if law == 3u {
+        let len = (m / d) / (3.14159265 * a);
+        let iyy = m * (3.0 * a + len * len) / (144.0 * 12.0);
+        return vec3<f32>(0.5 * m * a / 144.0, iyy, iyy);
+    }
+    return vec3<f32>(0.0);
+}
+
 // The writes that end MassBalance: weight, CG, inertia and its inverse.
-fn mass_finish(weight: f32, cg: vec3<f32>, j: Inertia6, tw: f32) {
+fn mass_finish(weight: f32, cg: vec3<f32>, j: Inertia6, fuel: f32) {
     put(B_WEIGHT, weight);
     put(B_MASS, weight * LB_TO_SLUG);
     put(B_CG_X, cg.x);
@@ -55,5 +77,5 @@ fn mass_finish(weight: f32, cg: vec3<f32>, j: Inertia6, tw: f32) {
     put(B_JINV_YY, (xx * zz - xz * xz) * k);
     put(B_JINV_YZ, (xy * xz - xx * yz) * k);
     put(B_JINV_ZZ, (xx * yy - xy * xy) * k);
-    put(B_TOTAL_FUEL, tw);
+    put(B_TOTAL_FUEL, fuel);
 }

@@ -382,6 +382,11 @@ pub enum AircraftCommand {
         aircraft: String,
         #[arg(long, env = "JSBSIM_ROOT")]
         jsbsim_root: Option<PathBuf>,
+        /// A host property NAME=VALUE, as `ftma fly --init-prop`: a property the aircraft
+        /// reads and none of its files defines (one FlightGear provides) is then defined
+        /// (repeatable; only the name matters here)
+        #[arg(long = "init-prop", value_name = "NAME=VALUE")]
+        init_prop: Vec<String>,
     },
     /// List the aircraft under the JSBSim root (the embedded ones: `ftma aircraft export --help`).
     List {

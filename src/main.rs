@@ -37,8 +37,8 @@ fn main() -> ExitCode {
             clap_complete::generate(*shell, &mut <Cli as clap::CommandFactory>::command(), "ftma", &mut script);
             Ok(String::from_utf8_lossy(&script).trim_end().to_string())
         }
-        Command::Aircraft { what: AircraftCommand::Check { aircraft, jsbsim_root } } => {
-            commands::check::run(aircraft, jsbsim_root.as_deref())
+        Command::Aircraft { what: AircraftCommand::Check { aircraft, jsbsim_root, init_prop } } => {
+            commands::check::run(aircraft, jsbsim_root.as_deref(), &commands::aircraft_start::host_names(init_prop))
         }
         Command::Aircraft { what: AircraftCommand::List { jsbsim_root } } => commands::check::list(jsbsim_root.as_deref()),
         Command::Aircraft { what: AircraftCommand::Export { name, dir, overwrite } } => commands::check::export(name, dir, *overwrite),

@@ -14,7 +14,12 @@ use std::sync::Arc;
 
 /// Loads the aircraft named by the flags.
 pub fn load_model(a: &AircraftIc) -> Result<Arc<Model>, Error> {
-    Ok(Arc::new(crate::fdm::jsbsim::load(&a.aircraft, a.jsbsim_root.as_deref())?))
+    Ok(Arc::new(crate::fdm::jsbsim::load_with_host(&a.aircraft, a.jsbsim_root.as_deref(), &host_names(&a.init_prop))?))
+}
+
+/// The property names of `--init-prop NAME=VALUE` flags (host properties for the loader).
+pub fn host_names(init_props: &[String]) -> Vec<String> {
+    init_props.iter().filter_map(|s| s.split_once('=')).map(|(n, _)| n.trim().to_string()).collect()
 }
 
 /// The initial condition the flags describe.

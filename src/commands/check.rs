@@ -3,9 +3,10 @@
 use crate::error::Error;
 use std::path::Path;
 
-/// Loads and describes an aircraft; a load error lists every issue.
-pub fn run(aircraft: &str, root: Option<&Path>) -> Result<String, Error> {
-    let m = crate::fdm::jsbsim::load(aircraft, root)?;
+/// Loads and describes an aircraft (with `host` properties, see
+/// [`crate::fdm::jsbsim::load_with_host`]); a load error lists every issue.
+pub fn run(aircraft: &str, root: Option<&Path>, host: &[String]) -> Result<String, Error> {
+    let m = crate::fdm::jsbsim::load_with_host(aircraft, root, host)?;
     let mut s = format!(
         "{}: OK ({} slots, {} FCS ops, {} propulsion ops, {} aero ops, {} tables, {} engines, {} tanks)\nfiles:\n",
         if m.name.is_empty() { aircraft } else { &m.name },

@@ -147,6 +147,10 @@ pub fn set_running(batch: &mut Batch) {
                 let pr = e.thruster.propeller.as_ref().expect("the loader gives a turboprop a propeller");
                 batch.for_each_lane(|l| crate::fdm::prop_drive::init_running_turboprop(l, e, t, pr));
             }
+            // FGRocket has no InitRunning of its own. (JSBSim's steady-state march that
+            // follows can light a solid motor when it runs outside a suspended
+            // integration; ftma leaves a rocket as it is.)
+            EngineKind::Rocket(_) => {}
         }
     }
 }

@@ -2,7 +2,7 @@
 //! contents. As in JSBSim, the tanks' contents are those after the previous frame's
 //! Propulsion run, and their parallel-axis terms use the CG of the previous frame.
 
-use crate::fdm::ir::{MassBalance, Tank};
+use crate::fdm::ir::{MassBalance, Tank, TankInertia};
 use crate::fdm::lane::Lane;
 use crate::fdm::props::b;
 use glam::Vec3;
@@ -39,12 +39,37 @@ pub fn add6(a: Inertia6, b: Inertia6) -> Inertia6 {
     Inertia6 { d: a.d + b.d, o: a.o + b.o }
 }
 
+/// A tank's inertia about its own centre (Ixx, Iyy, Izz; slug·ft²) holding `contents` (lbs),
+/// as FGTank::CalculateInertias: a liquid with a radius is a sphere of the tank's radius
+/// (scaled by its inertia factor); a cylindrical grain keeps its outer radius and length
+/// while its bore grows; an end-burning grain keeps its radius while it shortens.
+pub fn tank_own_inertia(law: TankInertia, contents: f32) -> Vec3 {
+    let m = contents * LB_TO_SLUG;
+    match law {
+        TankInertia::None => Vec3::ZERO,
+        TankInertia::Snowball { k } => Vec3::splat(m * k),
+        TankInertia::Cylindrical { r2, length, density } => {
+            let volume = m / density;
+            let inner2 = r2 - volume / (std::f32::consts::PI * length);
+            let sum = (r2 + inner2) / 144.0;
+            let iyy = m * (3.0 * sum + length * length / 144.0) / 12.0;
+            Vec3::new(0.5 * m * sum, iyy, iyy)
+        }
+        TankInertia::EndBurning { r2, density } => {
+            let length = m / density / (std::f32::consts::PI * r2);
+            let iyy = m * (3.0 * r2 + length * length) / (144.0 * 12.0);
+            Vec3::new(0.5 * m * r2 / 144.0, iyy, iyy)
+        }
+    }
+}
+
 /// Runs MassBalance for one lane.
 pub fn mass_balance(l: &mut Lane, mb: &MassBalance, tanks: &[Tank]) {
     let f = |v: [f64; 3]| Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32);
     let cg_old = l.v3([b::CG_X, b::CG_Y, b::CG_Z]);
     // Tanks, with last frame's CG.
     let mut tw = 0.0;
+    let mut fuel = 0.0;
     let mut tm = Vec3::ZERO;
     let mut tj = Inertia6::default();
     for t in tanks {
@@ -53,6 +78,10 @@ pub fn mass_balance(l: &mut Lane, mb: &MassBalance, tanks: &[Tank]) {
         tw += c;
         tm += c * loc;
         tj = add6(tj, point_inertia(c * LB_TO_SLUG, structural_to_body(loc, cg_old)));
+        tj.d += tank_own_inertia(t.inertia, c);
+        if !t.oxidizer {
+            fuel += c;
+        }
     }
     let empty = mb.empty_weight as f32;
     let ecg = f(mb.empty_cg);
@@ -93,5 +122,5 @@ pub fn mass_balance(l: &mut Lane, mb: &MassBalance, tanks: &[Tank]) {
     l.s(b::JINV_YY, r1.y);
     l.s(b::JINV_YZ, r1.z);
     l.s(b::JINV_ZZ, r2.z);
-    l.s(b::TOTAL_FUEL, tw);
+    l.s(b::TOTAL_FUEL, fuel);
 }

@@ -21,6 +21,7 @@ pub mod prop_drive;
 pub mod propeller;
 pub mod props;
 pub mod propulsion;
+pub mod rocket;
 pub mod start;
 pub mod state_copy;
 pub mod trim;

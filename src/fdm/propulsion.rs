@@ -1,5 +1,5 @@
-//! FGPropulsion: each engine's thrust through its thruster (direct, or a propeller driven by
-//! a piston engine) into body forces and moments about the CG, then fuel drawn from the feed
+//! FGPropulsion: each engine's thrust through its thruster (direct, a rocket's nozzle, or a
+//! propeller driven by a piston engine) into body forces and moments about the CG, then fuel drawn from the feed
 //! tanks of the highest priority that still hold usable fuel. In a trim evaluation a piston
 //! engine and its propeller are first marched to their steady state (GetSteadyState).
 
@@ -8,6 +8,7 @@ use crate::fdm::lane::Lane;
 use crate::fdm::mass::structural_to_body;
 use crate::fdm::prop_drive;
 use crate::fdm::props::b;
+use crate::fdm::rocket;
 use crate::fdm::turbine::turbine;
 use glam::Vec3;
 
@@ -18,15 +19,20 @@ pub fn propulsion(l: &mut Lane, m: &Model, dt: f32, trim: bool, steady: bool) {
     let mut f = Vec3::ZERO;
     let mut mo = Vec3::ZERO;
     for e in &m.engines {
-        let loc = e.thruster.location;
         let (fe, me) = match (&e.kind, &e.thruster.propeller) {
             (EngineKind::Turbine(t), None) => {
-                let thrust = turbine(l, t, &e.slots, dt, trim) * l.g(e.slots.reverser_angle).cos();
-                let (sp, cp) = l.g(e.slots.pitch_angle).sin_cos();
-                let (sy, cy) = l.g(e.slots.yaw_angle).sin_cos();
-                let fe = Vec3::new(thrust * cp * cy, thrust * cp * sy, -thrust * sp);
-                let r = structural_to_body(Vec3::new(loc[0] as f32, loc[1] as f32, loc[2] as f32), cg);
-                (fe, r.cross(fe))
+                let thrust = turbine(l, t, &e.slots, dt, trim);
+                direct(l, e, thrust, cg)
+            }
+            (EngineKind::Rocket(r), None) => {
+                let thrust = rocket::rocket(l, r, &e.slots, dt, trim);
+                if !trim && dt > 0.0 {
+                    rocket::consume_propellant(l, m, e, r, dt);
+                }
+                let (fe, me) = direct(l, e, thrust, cg);
+                f += fe;
+                mo += me;
+                continue;
             }
             (EngineKind::Turbine(t), Some(prop)) => {
                 let value = turbine(l, t, &e.slots, dt, trim);
@@ -37,6 +43,7 @@ pub fn propulsion(l: &mut Lane, m: &Model, dt: f32, trim: bool, steady: bool) {
             (EngineKind::Piston(_) | EngineKind::Turboprop(_), None) => {
                 unreachable!("the loader gives a piston or turboprop engine a propeller")
             }
+            (EngineKind::Rocket(_), Some(_)) => unreachable!("the loader refuses a rocket driving a propeller"),
         };
         f += fe;
         mo += me;
@@ -46,6 +53,18 @@ pub fn propulsion(l: &mut Lane, m: &Model, dt: f32, trim: bool, steady: bool) {
     }
     l.set_v3([b::FBX_PROP, b::FBY_PROP, b::FBZ_PROP], f);
     l.set_v3([b::L_PROP, b::M_PROP, b::N_PROP], mo);
+}
+
+/// A direct (or nozzle) thruster's body force and moment about the CG: `thrust` (lbf) times
+/// the cosine of the reverser angle, along the thruster's pitch and yaw.
+fn direct(l: &Lane, e: &Engine, thrust: f32, cg: Vec3) -> (Vec3, Vec3) {
+    let loc = e.thruster.location;
+    let thrust = thrust * l.g(e.slots.reverser_angle).cos();
+    let (sp, cp) = l.g(e.slots.pitch_angle).sin_cos();
+    let (sy, cy) = l.g(e.slots.yaw_angle).sin_cos();
+    let fe = Vec3::new(thrust * cp * cy, thrust * cp * sy, -thrust * sp);
+    let r = structural_to_body(Vec3::new(loc[0] as f32, loc[1] as f32, loc[2] as f32), cg);
+    (fe, r.cross(fe))
 }
 
 /// One frame of a propeller and what drives it (marched to its steady state first in a trim
@@ -70,7 +89,7 @@ fn consume_fuel(l: &mut Lane, m: &Model, e: &crate::fdm::ir::Engine, dt: f32) {
     let mut best = u32::MAX;
     for &t in &e.feeds {
         let tank = &m.tanks[t as usize];
-        if tank.priority != 0 && l.g(tank.contents) > tank.unusable && tank.priority < best {
+        if !tank.oxidizer && tank.priority != 0 && l.g(tank.contents) > tank.unusable && tank.priority < best {
             best = tank.priority;
         }
     }
@@ -81,7 +100,7 @@ fn consume_fuel(l: &mut Lane, m: &Model, e: &crate::fdm::ir::Engine, dt: f32) {
     l.s(s.starved, 0.0);
     let feeds = |l: &Lane, t: u32| {
         let tank = &m.tanks[t as usize];
-        tank.priority == best && l.g(tank.contents) > tank.unusable
+        !tank.oxidizer && tank.priority == best && l.g(tank.contents) > tank.unusable
     };
     let n = e.feeds.iter().filter(|&&t| feeds(l, t)).count() as f32;
     let burn = ff * dt;

@@ -182,31 +182,49 @@ pub fn trim(batch: &mut Batch, inst: usize, ic: &InitialCondition, mode: TrimMod
         work.run(TRIM_PASSES, Mode::TRIM);
         (0..xs.len()).map(|l| p.residuals(work, l)).collect()
     };
-    let norm = |r: &[f64]| r.iter().zip(&tol).map(|(v, t)| (v / t).powi(2)).sum::<f64>().sqrt();
+    // A throttle with no effect anywhere in its range (no engine, or only rockets, which do
+    // not run while the trim suspends the integration) is left out with its axis, as
+    // JSBSim's trim skips a control it cannot move: the trim then holds only if u-dot is
+    // already within its tolerance (a glide at its equilibrium angle).
+    let throttle_frozen = {
+        let (mut lo, mut hi) = (x.clone(), x.clone());
+        lo[1] = 0.0;
+        hi[1] = 1.0;
+        let rs = eval(&mut work, &[lo, hi]);
+        (0..n).all(|i| rs[0][i] == rs[1][i])
+    };
+    let active: Vec<usize> = (0..n).filter(|&k| !(k == 1 && throttle_frozen)).collect();
+    let m = active.len();
+    let norm = |r: &[f64]| active.iter().map(|&i| (r[i] / tol[i]).powi(2)).sum::<f64>().sqrt();
     let mut iterations = 0;
     let mut live_x = x.clone();
     let mut r0 = eval(&mut work, &[x.clone()]).remove(0);
     while iterations < 60 {
-        if r0.iter().zip(&tol).all(|(v, t)| v.abs() < 0.01 * t) {
+        if active.iter().all(|&i| r0[i].abs() < 0.01 * tol[i]) {
             break;
         }
         iterations += 1;
         let mut xs = vec![x.clone()];
-        for k in 0..n {
+        for &k in &active {
             let mut xk = x.clone();
             let h = if xk[k] + steps[k] > bounds[k].1 { -steps[k] } else { steps[k] };
             xk[k] += h;
             xs.push(xk);
         }
         let rs = eval(&mut work, &xs);
-        let jac: Vec<Vec<f64>> = (0..n).map(|i| (0..n).map(|k| (rs[k + 1][i] - rs[0][i]) / (xs[k + 1][k] - x[k])).collect()).collect();
+        let jac: Vec<Vec<f64>> = active
+            .iter()
+            .map(|&i| active.iter().enumerate().map(|(c, &k)| (rs[c + 1][i] - rs[0][i]) / (xs[c + 1][k] - x[k])).collect())
+            .collect();
         r0 = rs[0].clone();
-        let dead_k: Vec<usize> = (0..n).filter(|&k| (0..n).all(|i| jac[i][k].abs() * steps[k] < 1e-9 * tol[i].max(1e-12))).collect();
+        let dead_c: Vec<usize> =
+            (0..m).filter(|&c| (0..m).all(|a| jac[a][c].abs() * steps[active[c]] < 1e-9 * tol[active[a]].max(1e-12))).collect();
         // A control on a flat stretch (a throttle in full afterburner, past the augmentation
         // switch): step it back toward where it last had an effect (or into its range) and
         // try again.
-        if !dead_k.is_empty() && iterations < 50 {
-            for &k in &dead_k {
+        if !dead_c.is_empty() && iterations < 50 {
+            for &c in &dead_c {
+                let k = active[c];
                 let mid = 0.5 * (bounds[k].0 + bounds[k].1);
                 x[k] = if (x[k] - live_x[k]).abs() > 1e-6 { 0.5 * (x[k] + live_x[k]) } else { x[k] + 0.25 * (mid - x[k]) };
             }
@@ -214,8 +232,8 @@ pub fn trim(batch: &mut Batch, inst: usize, ic: &InitialCondition, mode: TrimMod
             continue;
         }
         live_x = x.clone();
-        let dead: Vec<&str> = dead_k.iter().map(|&k| CONTROLS[k]).collect();
-        let Some(dx) = solve(jac, r0.iter().map(|v| -v).collect()) else {
+        let dead: Vec<&str> = dead_c.iter().map(|&c| CONTROLS[active[c]]).collect();
+        let Some(dc) = solve(jac, active.iter().map(|&i| -r0[i]).collect()) else {
             let state: Vec<String> = (0..n).map(|k| format!("{} = {:.5}", CONTROLS[k], x[k])).collect();
             return Err(Error::Trim(format!(
                 "singular trim Jacobian at iteration {iterations}{} ({})",
@@ -227,6 +245,10 @@ pub fn trim(batch: &mut Batch, inst: usize, ic: &InitialCondition, mode: TrimMod
                 state.join(", ")
             )));
         };
+        let mut dx = vec![0.0; n];
+        for (c, &k) in active.iter().enumerate() {
+            dx[k] = dc[c];
+        }
         // Trust region: no unknown moves more than MAX_STEP per iteration.
         let scale = (0..n).map(|k| (dx[k].abs() / MAX_STEP[k]).max(1.0)).fold(1.0, f64::max);
         let dx: Vec<f64> = dx.iter().map(|v| v / scale).collect();
@@ -257,15 +279,14 @@ pub fn trim(batch: &mut Batch, inst: usize, ic: &InitialCondition, mode: TrimMod
         .filter(|&i| r0[i].abs() >= tol[i] || !r0[i].is_finite())
         .map(|i| {
             let at_bound = (x[i] - bounds[i].0).abs() < 1e-9 || (x[i] - bounds[i].1).abs() < 1e-9;
-            format!(
-                "{} = {:.3e} (tolerance {:.0e}) with {} = {:.4}{}",
-                names[i],
-                r0[i],
-                tol[i],
-                CONTROLS[i],
-                x[i],
-                if at_bound { " at its limit" } else { "" }
-            )
+            let note = if i == 1 && throttle_frozen {
+                " (the throttle has no effect in a trim: no engine, or rockets only)"
+            } else if at_bound {
+                " at its limit"
+            } else {
+                ""
+            };
+            format!("{} = {:.3e} (tolerance {:.0e}) with {} = {:.4}{note}", names[i], r0[i], tol[i], CONTROLS[i], x[i])
         })
         .collect();
     if !failed.is_empty() {

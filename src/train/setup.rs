@@ -75,7 +75,8 @@ impl Setup {
     /// The model `cfg.aircraft` names (name or path, under its JSBSim root).
     pub fn load_model(cfg: &TrainConfig) -> Result<Model, Error> {
         let root = cfg.aircraft.jsbsim_root.as_ref().map(std::path::PathBuf::from);
-        crate::fdm::jsbsim::load(&cfg.aircraft.name, root.as_deref())
+        let host: Vec<String> = cfg.aircraft.init_props.keys().cloned().collect();
+        crate::fdm::jsbsim::load_with_host(&cfg.aircraft.name, root.as_deref(), &host)
     }
 
     /// As [`Setup::new`] with the model already loaded (setups of one aircraft can share it,

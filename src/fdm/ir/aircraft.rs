@@ -3,6 +3,7 @@
 //! the reference geometry. The kernels of `src/fdm` (and their WGSL twins) read these.
 
 use super::engines::{Piston, Propeller, Turboprop};
+use super::rocket::Rocket;
 use super::slot::Slot;
 
 /// The frame an aerodynamic axis or external force is expressed in.
@@ -82,6 +83,25 @@ pub struct Tank {
     pub location: [f64; 3],
     /// Feed priority (0 = not fed from; 1 is highest).
     pub priority: u32,
+    /// An OXIDIZER tank (only rockets draw from it; not in the total fuel), else FUEL.
+    pub oxidizer: bool,
+    /// The tank's own inertia about its centre, from its contents.
+    pub inertia: TankInertia,
+}
+
+/// How a tank's own inertia follows its contents (JSBSim FGTank::CalculateInertias).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TankInertia {
+    /// No `<radius>` and no grain: a point mass.
+    None,
+    /// A liquid with a `<radius>`: the "shrinking snowball", Ixx = Iyy = Izz = mass × `k`,
+    /// k = inertia_factor × 0.4 × radius² (ft²).
+    Snowball { k: f32 },
+    /// A solid grain burning from its bore outward: outer radius² (in²), length (in), and
+    /// the grain's density (slug/in³, the full grain's mass over its volume).
+    Cylindrical { r2: f32, length: f32, density: f32 },
+    /// A solid grain burning from its end: radius² (in²) and density (slug/in³).
+    EndBurning { r2: f32, density: f32 },
 }
 
 /// Parameters of a `turbine_engine` (JSBSim FGTurbine); units as in JSBSim (lbf, %, pph).
@@ -163,6 +183,7 @@ pub enum EngineKind {
     Turbine(TurbineParams),
     Piston(Piston),
     Turboprop(Turboprop),
+    Rocket(Rocket),
 }
 
 /// An engine with its thruster and feed tanks.
@@ -209,7 +230,7 @@ impl Engine {
     pub fn turbine(&self) -> Option<&TurbineParams> {
         match &self.kind {
             EngineKind::Turbine(t) => Some(t),
-            EngineKind::Piston(_) | EngineKind::Turboprop(_) => None,
+            EngineKind::Piston(_) | EngineKind::Turboprop(_) | EngineKind::Rocket(_) => None,
         }
     }
 }

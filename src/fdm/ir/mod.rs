@@ -16,12 +16,14 @@ pub mod aircraft;
 pub mod engines;
 pub mod filters;
 pub mod ops;
+pub mod rocket;
 mod slot;
 
 pub use aircraft::*;
 pub use engines::*;
 pub use filters::*;
 pub use ops::*;
+pub use rocket::*;
 pub use slot::Slot;
 
 use crate::fdm::props::b;
@@ -187,6 +189,9 @@ impl Model {
                     s.combustion_efficiency,
                     t.p.power_vc,
                 ]);
+            }
+            if let EngineKind::Rocket(r) = &e.kind {
+                v.extend(r.s.all());
             }
             if let Some(p) = &e.thruster.propeller {
                 let s = &p.s;

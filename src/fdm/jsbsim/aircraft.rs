@@ -47,6 +47,23 @@ pub struct TankAst {
     pub priority: u32,
     /// Fuel density (lbs/gal; JSBSim's default 6.6), from `<density>`.
     pub density: f64,
+    /// `type="OXIDIZER"` (else FUEL).
+    pub oxidizer: bool,
+    /// `<radius>` (in; 0 when absent) and `<inertia_factor>` (default 1).
+    pub radius: f64,
+    pub inertia_factor: f64,
+    /// A solid propellant's `<grain_config>`.
+    pub grain: Option<GrainAst>,
+}
+
+/// A solid propellant grain (`<grain_config type="CYLINDRICAL|ENDBURNING">`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GrainAst {
+    /// Burns from a bore outward (CYLINDRICAL), else from its end (ENDBURNING).
+    pub cylindrical: bool,
+    /// `<length>` and `<bore_diameter>` (in; 0 when absent).
+    pub length: f64,
+    pub bore_diameter: f64,
 }
 
 /// Numbers of a `<turbine_engine>` file (JSBSim defaults where absent).
@@ -66,6 +83,7 @@ pub enum EngineFileAst {
     Turbine(Box<TurbineAst>),
     Piston(super::engine_files::PistonAst),
     Turboprop(super::engine_files::TurbopropAst),
+    Rocket(super::rocket_file::RocketAst),
 }
 
 impl EngineFileAst {
@@ -75,6 +93,7 @@ impl EngineFileAst {
             EngineFileAst::Turbine(t) => &t.name,
             EngineFileAst::Piston(p) => &p.name,
             EngineFileAst::Turboprop(t) => &t.name,
+            EngineFileAst::Rocket(r) => &r.name,
         }
     }
 
@@ -84,6 +103,7 @@ impl EngineFileAst {
             EngineFileAst::Turbine(t) => &t.functions,
             EngineFileAst::Piston(p) => &p.functions,
             EngineFileAst::Turboprop(t) => &t.functions,
+            EngineFileAst::Rocket(r) => &r.functions,
         }
     }
 }
@@ -94,6 +114,8 @@ pub struct EngineAst {
     pub file: EngineFileAst,
     /// The propeller, when the thruster is one (else `direct`).
     pub propeller: Option<super::engine_files::PropellerAst>,
+    /// A nozzle thruster's exit area (ft²), when the thruster is one.
+    pub nozzle_area: Option<f64>,
     /// The thruster's `<sense>` (±1, default 1) and `<p_factor>` (default 0).
     pub sense: f64,
     pub p_factor: f64,
@@ -273,9 +295,7 @@ pub fn parse_tank(c: &mut Ctx, e: roxmltree::Node) -> TankAst {
     if e.attribute("type").is_some_and(|t| t != "FUEL" && t != "OXIDIZER") {
         c.err(e, format!("unsupported tank type '{}'", e.attribute("type").unwrap_or("")));
     }
-    if xml::child(e, "grain_config").is_some() {
-        c.err(e, "solid-fuel tanks (grain_config) are not supported");
-    }
+    let grain = xml::child(e, "grain_config").and_then(|g| parse_grain(c, g));
     let capacity = xml::child_number(c, e, "capacity", "LBS", "LBS").unwrap_or(0.0);
     let contents = xml::child_number(c, e, "contents", "LBS", "LBS").unwrap_or(0.0);
     let unusable = xml::child_number(c, e, "unusable", "LBS", "LBS").unwrap_or(0.0);
@@ -298,7 +318,47 @@ pub fn parse_tank(c: &mut Ctx, e: roxmltree::Node) -> TankAst {
     } else if contents > capacity.max(0.0) {
         c.err(e, format!("contents {contents} lbs exceed the capacity {capacity} lbs (swapped?)"));
     }
-    TankAst { location, capacity, contents: contents.min(capacity.max(contents)), unusable, priority, density }
+    let oxidizer = e.attribute("type") == Some("OXIDIZER");
+    let radius = xml::child_number(c, e, "radius", "IN", "IN").unwrap_or(0.0);
+    let inertia_factor = xml::child(e, "inertia_factor").and_then(|f| xml::parse_number(&xml::text(f))).unwrap_or(1.0);
+    if let Some(g) = &grain {
+        if g.cylindrical && radius <= g.bore_diameter / 2.0 {
+            c.err(e, format!("the grain's bore diameter {} in must be below its diameter {} in", g.bore_diameter, 2.0 * radius));
+        }
+        if !g.cylindrical && radius <= 0.0 {
+            c.err(e, "an end-burning grain needs a <radius> above 0");
+        }
+    }
+    TankAst {
+        location,
+        capacity,
+        contents: contents.min(capacity.max(contents)),
+        unusable,
+        priority,
+        density,
+        oxidizer,
+        radius,
+        inertia_factor,
+        grain,
+    }
+}
+
+/// Parses a `<grain_config>`; the FUNCTION grain (inertias given as functions) is refused.
+fn parse_grain(c: &mut Ctx, g: roxmltree::Node) -> Option<GrainAst> {
+    let cylindrical = match g.attribute("type") {
+        Some("CYLINDRICAL") => true,
+        Some("ENDBURNING") => false,
+        other => {
+            c.err(g, format!("unsupported grain type '{}' (CYLINDRICAL or ENDBURNING)", other.unwrap_or("")));
+            return None;
+        }
+    };
+    let length = xml::child_number(c, g, "length", "IN", "IN").unwrap_or(0.0);
+    let bore_diameter = xml::child_number(c, g, "bore_diameter", "IN", "IN").unwrap_or(0.0);
+    if cylindrical && length <= 0.0 {
+        c.err(g, "a cylindrical grain needs a <length> above 0");
+    }
+    Some(GrainAst { cylindrical, length, bore_diameter })
 }
 
 /// Element names a turbine file may hold as numbers.

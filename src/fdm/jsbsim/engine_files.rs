@@ -144,7 +144,7 @@ pub const PROPELLER_NUMBERS: &[(&str, Option<&str>)] = &[
 ];
 
 /// A number element converted to `target` (None: as written; `unit` must then be absent).
-fn number(c: &mut Ctx, e: roxmltree::Node, target: Option<&str>) -> Option<f64> {
+pub(super) fn number(c: &mut Ctx, e: roxmltree::Node, target: Option<&str>) -> Option<f64> {
     match target {
         Some(t) => xml::number_in(c, e, t, t),
         None => {
@@ -164,7 +164,7 @@ fn number(c: &mut Ctx, e: roxmltree::Node, target: Option<&str>) -> Option<f64> 
 
 /// An engine file's number element `e`, when `table` lists its tag: converted and stored
 /// (the first of a repeated tag, as JSBSim reads it).
-fn take_number(c: &mut Ctx, e: roxmltree::Node, table: &[(&str, Option<&str>)], numbers: &mut BTreeMap<String, f64>) -> bool {
+pub(super) fn take_number(c: &mut Ctx, e: roxmltree::Node, table: &[(&str, Option<&str>)], numbers: &mut BTreeMap<String, f64>) -> bool {
     let tag = e.tag_name().name();
     let Some((_, target)) = table.iter().find(|(t, _)| *t == tag) else { return false };
     if let Some(v) = number(c, e, *target) {
@@ -175,7 +175,7 @@ fn take_number(c: &mut Ctx, e: roxmltree::Node, table: &[(&str, Option<&str>)], 
 }
 
 /// An engine file's `<function>`, its bare name made `propulsion/engine[i]/NAME`.
-fn engine_function(c: &mut Ctx, e: roxmltree::Node, index: usize) -> Option<FunctionAst> {
+pub(super) fn engine_function(c: &mut Ctx, e: roxmltree::Node, index: usize) -> Option<FunctionAst> {
     let mut f = function::parse_function(c, e, Some(index))?;
     let base = f.name.clone().unwrap_or_default();
     if !base.contains('/') {
@@ -342,7 +342,7 @@ fn ascending(v: &[f64]) -> bool {
     v.windows(2).all(|w| w[1] > w[0])
 }
 
-fn table_1d(c: &mut Ctx, e: roxmltree::Node) -> Option<(Vec<f64>, Vec<f64>)> {
+pub(super) fn table_1d(c: &mut Ctx, e: roxmltree::Node) -> Option<(Vec<f64>, Vec<f64>)> {
     let rows = rows_of(c, e)?;
     if rows.len() < 2 || rows.iter().any(|r| r.len() != 2) {
         c.err(e, "1-D table data must be lines of (key value)");

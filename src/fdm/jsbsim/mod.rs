@@ -16,6 +16,7 @@ pub(crate) mod engine_files;
 pub(crate) mod fcs;
 pub(crate) mod function;
 pub(crate) mod lower;
+pub(crate) mod rocket_file;
 pub mod root;
 pub(crate) mod unclosed;
 pub(crate) mod xml;
@@ -41,13 +42,23 @@ pub struct Parts {
     pub blocks: Vec<fcs::Block>,
     pub aero: aircraft::AeroAst,
     pub notes: Vec<String>,
+    /// Host properties (names the host sets): a read of one no file defines defines it.
+    pub host: Vec<String>,
 }
 
 /// Loads an aircraft: `aircraft` is a path to an XML file or a name under the JSBSim root.
 pub fn load(aircraft: &str, jsbsim_root: Option<&Path>) -> Result<Model, Error> {
+    load_with_host(aircraft, jsbsim_root, &[])
+}
+
+/// As [`load`], where `host` names properties the host sets (`--init-prop` names): one the
+/// aircraft reads and none of its files defines is defined (0 until set), as a property
+/// created before a JSBSim run is; any other unknown property is still an issue.
+pub fn load_with_host(aircraft: &str, jsbsim_root: Option<&Path>, host: &[String]) -> Result<Model, Error> {
     let (file, root) = root::resolve_aircraft(aircraft, jsbsim_root)?;
     let mut issues = Vec::new();
-    let parts = read_parts(&file, root.as_deref(), &mut issues);
+    let mut parts = read_parts(&file, root.as_deref(), &mut issues);
+    parts.host = host.to_vec();
     let model = lower::lower(parts, &mut issues);
     if issues.is_empty() {
         Ok(model)
@@ -292,6 +303,7 @@ fn read_engine(c: &mut Ctx, e: roxmltree::Node, dirs: &[PathBuf], confine: &Conf
         c.err(th, "the P-factor must be at least zero");
     }
     let mut propeller = None;
+    let mut nozzle_area = None;
     match th.attribute("file") {
         Some(tf) => match find_file(tf, dirs) {
             Some(tp) => {
@@ -300,8 +312,12 @@ fn read_engine(c: &mut Ctx, e: roxmltree::Node, dirs: &[PathBuf], confine: &Conf
                 with_file(&tp, parts, c.issues, |c, n, _| match n.tag_name().name() {
                     "direct" => {}
                     "propeller" => propeller = Some(engine_files::parse_propeller(c, n)),
+                    "nozzle" => match rocket_file::parse_nozzle(c, n) {
+                        Some(a) => nozzle_area = Some(a),
+                        None => bad = true,
+                    },
                     kind => {
-                        c.err(n, format!("unsupported thruster <{kind}> in '{tf}' (direct or propeller)"));
+                        c.err(n, format!("unsupported thruster <{kind}> in '{tf}' (direct, propeller or nozzle)"));
                         bad = true;
                     }
                 });
@@ -324,13 +340,32 @@ fn read_engine(c: &mut Ctx, e: roxmltree::Node, dirs: &[PathBuf], confine: &Conf
         "turbine_engine" => file = Some(aircraft::EngineFileAst::Turbine(Box::new(aircraft::parse_turbine(c, n, index)))),
         "piston_engine" => file = Some(aircraft::EngineFileAst::Piston(engine_files::parse_piston(c, n, index))),
         "turboprop_engine" => file = Some(aircraft::EngineFileAst::Turboprop(engine_files::parse_turboprop(c, n, index))),
-        other => c.err(n, format!("unsupported engine type <{other}> (turbine_engine, piston_engine or turboprop_engine)")),
+        "rocket_engine" => file = Some(aircraft::EngineFileAst::Rocket(rocket_file::parse_rocket(c, n, index))),
+        other => c.err(n, format!("unsupported engine type <{other}> (turbine_engine, piston_engine, turboprop_engine or rocket_engine)")),
     });
     if let Some(file) = file {
         if matches!(file, aircraft::EngineFileAst::Piston(_) | aircraft::EngineFileAst::Turboprop(_)) && propeller.is_none() {
             c.err(e, "a piston or turboprop engine needs a propeller thruster (ftma flies no other thruster behind them)");
             return;
         }
-        parts.engines.push(aircraft::EngineAst { file, propeller, sense, p_factor, feeds, thruster_location, thruster_orient, loc });
+        if nozzle_area.is_some() && !matches!(file, aircraft::EngineFileAst::Rocket(_)) {
+            c.err(e, "a nozzle thruster needs a rocket engine (ftma flies no other engine through a nozzle)");
+            return;
+        }
+        if matches!(file, aircraft::EngineFileAst::Rocket(_)) && nozzle_area.is_none() {
+            c.err(e, "a rocket engine needs a nozzle thruster (ftma flies a rocket through no other thruster)");
+            return;
+        }
+        parts.engines.push(aircraft::EngineAst {
+            file,
+            propeller,
+            nozzle_area,
+            sense,
+            p_factor,
+            feeds,
+            thruster_location,
+            thruster_orient,
+            loc,
+        });
     }
 }

@@ -5,7 +5,7 @@
 
 use super::literals::{frame_code, lit, opt, u};
 use super::Gen;
-use crate::fdm::ir::Frame;
+use crate::fdm::ir::{EngineKind, Frame, TankInertia};
 use std::fmt::Write;
 
 impl Gen<'_> {
@@ -15,11 +15,20 @@ impl Gen<'_> {
 
     pub(super) fn mass_balance(&mut self) {
         let m = self.m;
-        let mut s = String::from("fn mass_balance() {\n    let cg_old = g3(B_CG_X, B_CG_Y, B_CG_Z);\n    var tw = 0.0;\n    var tm = vec3<f32>(0.0);\n    var tj = Inertia6(vec3<f32>(0.0), vec3<f32>(0.0));\n");
+        let mut s = String::from("fn mass_balance() {\n    let cg_old = g3(B_CG_X, B_CG_Y, B_CG_Z);\n    var tw = 0.0;\n    var fuel = 0.0;\n    var tm = vec3<f32>(0.0);\n    var tj = Inertia6(vec3<f32>(0.0), vec3<f32>(0.0));\n");
         for t in &m.tanks {
+            let own = match t.inertia {
+                TankInertia::None => String::new(),
+                TankInertia::Snowball { k } => format!(" tj.d += tank_own_inertia(1u, {}, 0.0, 0.0, c);", lit(k)),
+                TankInertia::Cylindrical { r2, length, density } => {
+                    format!(" tj.d += tank_own_inertia(2u, {}, {}, {}, c);", lit(r2), lit(length), lit(density))
+                }
+                TankInertia::EndBurning { r2, density } => format!(" tj.d += tank_own_inertia(3u, {}, 0.0, {}, c);", lit(r2), lit(density)),
+            };
+            let fuel = if t.oxidizer { "" } else { " fuel += c;" };
             let _ = writeln!(
                 s,
-                "    {{ let c = g({}u); let loc = {}; tw += c; tm += c * loc; tj = add6(tj, point_inertia(c * LB_TO_SLUG, structural_to_body(loc, cg_old))); }}",
+                "    {{ let c = g({}u); let loc = {}; tw += c; tm += c * loc; tj = add6(tj, point_inertia(c * LB_TO_SLUG, structural_to_body(loc, cg_old)));{own}{fuel} }}",
                 t.contents,
                 Self::v3(t.location)
             );
@@ -65,7 +74,7 @@ impl Gen<'_> {
                 lit(o[2][2] as f32)
             );
         }
-        s.push_str("    j = add6(j, tj);\n    mass_finish(weight, cg, j, tw);\n}\n\n");
+        s.push_str("    j = add6(j, tj);\n    mass_finish(weight, cg, j, fuel);\n}\n\n");
         self.out.push_str(&s);
     }
 
@@ -131,13 +140,17 @@ impl Gen<'_> {
         s.push_str("}\n\n");
         // Fuel drawn from the feed tanks (propulsion.rs `consume_fuel`).
         for (k, e) in m.engines.iter().enumerate() {
+            if let EngineKind::Rocket(r) = &e.kind {
+                s.push_str(&Self::consume_propellant(k, m, e, r));
+                continue;
+            }
             let sl = &e.slots;
             let _ = writeln!(
                 s,
                 "fn consume_fuel_{k}(dt: f32) {{\n    let ff = g({}u) / 3600.0;\n    put({}u, ff);\n    var best = 0xffffffffu;",
                 sl.fuel_flow_pph, sl.fuel_flow_pps
             );
-            let feeds: Vec<&crate::fdm::ir::Tank> = e.feeds.iter().map(|&t| &m.tanks[t as usize]).collect();
+            let feeds: Vec<&crate::fdm::ir::Tank> = e.feeds.iter().map(|&t| &m.tanks[t as usize]).filter(|t| !t.oxidizer).collect();
             for t in &feeds {
                 if t.priority != 0 {
                     let _ = writeln!(
@@ -183,9 +196,16 @@ impl Gen<'_> {
                 drives.push_str(&self.prop_drive(k, e));
                 continue;
             }
+            let (thrust, consume) = match &e.kind {
+                EngineKind::Rocket(r) => {
+                    drives.push_str(&self.rocket(k, e, r));
+                    (format!("rocket_{k}(dt, trim)"), format!("consume_propellant_{k}(dt)"))
+                }
+                _ => (format!("turbine(ENGINE_{k}, dt, trim)"), format!("consume_fuel_{k}(dt)")),
+            };
             let _ = writeln!(
                 s,
-                "    {{ let thrust = turbine(ENGINE_{k}, dt, trim) * cos(g({}u)); let sp = sin(g({}u)); let cp = cos(g({}u)); let sy = sin(g({}u)); let cy = cos(g({}u)); let fe = vec3<f32>(thrust * cp * cy, thrust * cp * sy, -thrust * sp); let r = structural_to_body({}, cg); let me = crossv(r, fe); f += fe; mo += me; if !trim && dt > 0.0 {{ consume_fuel_{k}(dt); }} }}",
+                "    {{ let thrust = {thrust} * cos(g({}u)); let sp = sin(g({}u)); let cp = cos(g({}u)); let sy = sin(g({}u)); let cy = cos(g({}u)); let fe = vec3<f32>(thrust * cp * cy, thrust * cp * sy, -thrust * sp); let r = structural_to_body({}, cg); let me = crossv(r, fe); f += fe; mo += me; if !trim && dt > 0.0 {{ {consume}; }} }}",
                 sl.reverser_angle,
                 sl.pitch_angle,
                 sl.pitch_angle,

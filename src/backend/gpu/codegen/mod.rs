@@ -19,6 +19,7 @@ mod ops;
 mod prelude;
 mod propellers;
 pub mod registers;
+mod rockets;
 mod task;
 
 #[cfg(test)]

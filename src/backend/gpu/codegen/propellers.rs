@@ -53,7 +53,7 @@ fn boost_code(b: Option<&Boost>, speed: u32, v_dot_air: u32) -> String {
 
 impl Gen<'_> {
     /// A kernel table's data put into M; the WGSL expression of its value at (`x`, `y`).
-    fn kernel_table(&mut self, t: &KernelTable, x: &str, y: &str) -> String {
+    pub(super) fn kernel_table(&mut self, t: &KernelTable, x: &str, y: &str) -> String {
         match t {
             KernelTable::D1 { keys, values } => {
                 let (ko, vo) = (self.push_data(keys), self.push_data(values));
@@ -313,6 +313,7 @@ impl Gen<'_> {
                 );
             }
             EngineKind::Turbine(_) => s.push_str("    let power = turbine_power;\n"),
+            EngineKind::Rocket(_) => unreachable!("the loader refuses a rocket driving a propeller"),
         }
         if !matches!(e.kind, EngineKind::Turboprop(_)) {
             s.push_str("    let reversed_prop = false;\n");

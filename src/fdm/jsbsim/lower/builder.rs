@@ -45,6 +45,11 @@ pub(super) struct Builder {
     pub(super) ops: Vec<Op>,
     pub(super) issues: Vec<LoadIssue>,
     pub(super) random_streams: u32,
+    /// Host properties: names the host (the command line's `--init-prop`, a config's
+    /// `init_props`) sets, which a read may resolve to when no file defines them.
+    pub(super) host: HashSet<String>,
+    /// The host properties a read defined, in the order first read.
+    pub(super) host_defined: Vec<String>,
 }
 
 impl Builder {
@@ -65,6 +70,8 @@ impl Builder {
             ops: Vec::new(),
             issues: Vec::new(),
             random_streams: 0,
+            host: HashSet::new(),
+            host_defined: Vec::new(),
         };
         for (i, name) in props::NAMES.iter().enumerate() {
             s.slots.push(SlotInfo { name: name.to_string(), init: props::DEFAULTS[i], public: true, constant: false });
@@ -146,7 +153,16 @@ impl Builder {
         if let Some(&s) = self.by_name.get(name) {
             return Val::S(s);
         }
-        self.issue(loc, format!("unknown property '{name}' (not a JSBSim built-in, nor defined by this aircraft)"));
+        if self.host.contains(name) {
+            // As in JSBSim, where a property the host creates before the run exists for the
+            // aircraft's functions (FlightGear's controls, say).
+            self.host_defined.push(name.to_string());
+            return Val::S(self.define(name, 0.0));
+        }
+        self.issue(
+            loc,
+            format!("unknown property '{name}' (not a JSBSim built-in, nor defined by this aircraft; a host property is defined with --init-prop {name}=VALUE)"),
+        );
         // Define it so later reads do not repeat the issue.
         Val::S(self.define(name, 0.0))
     }

@@ -47,6 +47,22 @@ pub(super) fn mass_balance(bld: &mut Builder, parts: &Parts, point_masses: Vec<P
         point_masses,
     };
     bld.set_init(b::EMPTY_WEIGHT, parts.mass.empty_weight);
+    // The CG of the loaded aircraft, as JSBSim has it before its first run: the first mass
+    // balance takes the tanks' parallel-axis terms about it.
+    let mut weight = parts.mass.empty_weight;
+    let mut moment = parts.mass.cg.map(|c| c * parts.mass.empty_weight);
+    let loads = parts.mass.point_masses.iter().map(|p| (p.weight, p.location)).chain(parts.tanks.iter().map(|t| (t.contents, t.location)));
+    for (w, loc) in loads {
+        weight += w;
+        for k in 0..3 {
+            moment[k] += w * loc[k];
+        }
+    }
+    if weight > 0.0 {
+        for (k, s) in [b::CG_X, b::CG_Y, b::CG_Z].into_iter().enumerate() {
+            bld.set_init(s, moment[k] / weight);
+        }
+    }
     mass
 }
 

@@ -24,6 +24,7 @@ mod fold;
 mod mass;
 mod piston_prop;
 mod propulsion;
+mod rocket;
 
 use super::function::FunctionAst;
 use super::Parts;
@@ -37,6 +38,7 @@ pub const DEFAULT_DT: f64 = 1.0 / 120.0;
 /// Lowers parsed parts into a model, appending issues.
 pub fn lower(parts: Parts, issues: &mut Vec<LoadIssue>) -> Model {
     let mut bld = Builder::new();
+    bld.host = parts.host.iter().map(|n| crate::fdm::props::canonical(n)).collect();
     let metrics = mass::define_metrics(&mut bld, &parts);
     // Definitions: every name a read may resolve to.
     define_contacts(&mut bld, &parts);
@@ -54,6 +56,11 @@ pub fn lower(parts: Parts, issues: &mut Vec<LoadIssue>) -> Model {
     let mass = mass::mass_balance(&mut bld, &parts, point_masses);
 
     issues.extend(bld.issues);
+    let mut notes = parts.notes;
+    for name in &bld.host_defined {
+        notes
+            .push(format!("host property '{name}': read by the aircraft, defined by none of its files; defined by the host (--init-prop)"));
+    }
     Model {
         name: parts.name,
         files: parts.files,
@@ -69,7 +76,7 @@ pub fn lower(parts: Parts, issues: &mut Vec<LoadIssue>) -> Model {
         engines,
         tanks,
         external,
-        notes: parts.notes,
+        notes,
     }
 }
 

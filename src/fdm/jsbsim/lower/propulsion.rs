@@ -10,9 +10,10 @@ use super::engine_names::{engine_prop, indexed};
 use super::piston_prop::{
     define_piston_slots, define_propeller_slots, define_turboprop_slots, fcs_slot, piston_params, propeller_params, turboprop_params,
 };
+use super::rocket::{define_rocket_slots, rocket_params};
 use crate::fdm::ir::{
-    Engine, EngineKind, EngineSlots, Op, Piston, PistonSlots, Propeller, PropellerSlots, Slot, Tank, Thruster, TurbineParams, Turboprop,
-    TurbopropSlots,
+    Engine, EngineKind, EngineSlots, Op, Piston, PistonSlots, Propeller, PropellerSlots, Rocket, RocketSlots, Slot, Tank, TankInertia,
+    Thruster, TurbineParams, Turboprop, TurbopropSlots,
 };
 use crate::fdm::props::b;
 
@@ -28,12 +29,40 @@ pub(super) fn define_tanks(bld: &mut Builder, parts: &Parts) -> Vec<Tank> {
             bld.slots[cap as usize].constant = true;
             bld.define(&format!("propulsion/{}/priority", indexed("tank", i)), t.priority as f64);
             bld.define(&format!("propulsion/{}/density-lbs_per_gal", indexed("tank", i)), t.density);
-            Tank { contents, capacity: t.capacity as f32, unusable: t.unusable as f32, location: t.location, priority: t.priority }
+            Tank {
+                contents,
+                capacity: t.capacity as f32,
+                unusable: t.unusable as f32,
+                location: t.location,
+                priority: t.priority,
+                oxidizer: t.oxidizer,
+                inertia: tank_inertia(t),
+            }
         })
         .collect();
-    let total_fuel: f64 = parts.tanks.iter().map(|t| t.contents).sum();
+    let total_fuel: f64 = parts.tanks.iter().filter(|t| !t.oxidizer).map(|t| t.contents).sum();
     bld.set_init(b::TOTAL_FUEL, total_fuel);
     tanks
+}
+
+/// A tank's own inertia law, as JSBSim's FGTank sets it up: a grain's density is its full
+/// mass over its volume (slug/in³).
+fn tank_inertia(t: &super::super::aircraft::TankAst) -> TankInertia {
+    const LB_TO_SLUG: f64 = 1.0 / 32.174_049;
+    let r2 = t.radius * t.radius;
+    match &t.grain {
+        Some(g) if g.cylindrical => {
+            let rb = g.bore_diameter / 2.0;
+            let volume = std::f64::consts::PI * g.length * (r2 - rb * rb);
+            TankInertia::Cylindrical { r2: r2 as f32, length: g.length as f32, density: (t.capacity * LB_TO_SLUG / volume) as f32 }
+        }
+        Some(g) => {
+            let volume = std::f64::consts::PI * g.length * r2;
+            TankInertia::EndBurning { r2: r2 as f32, density: (t.capacity * LB_TO_SLUG / volume) as f32 }
+        }
+        None if t.radius > 0.0 => TankInertia::Snowball { k: (t.inertia_factor * 0.4 * r2 / 144.0) as f32 },
+        None => TankInertia::None,
+    }
 }
 
 /// The slots defined for one engine: the common ones, a piston's and a propeller's.
@@ -42,6 +71,7 @@ pub(super) struct DefinedEngine {
     pub piston: Option<PistonSlots>,
     pub turboprop: Option<TurbopropSlots>,
     pub propeller: Option<PropellerSlots>,
+    pub rocket: Option<RocketSlots>,
 }
 
 /// Defines each engine's properties and state slots.
@@ -76,7 +106,11 @@ pub(super) fn define_engine_slots(bld: &mut Builder, parts: &Parts) -> Vec<Defin
         let piston = matches!(ast.file, EngineFileAst::Piston(_)).then(|| define_piston_slots(bld, i, mixture));
         let propeller = ast.propeller.as_ref().map(|p| define_propeller_slots(bld, i, p, advance, feather));
         let turboprop = matches!(ast.file, EngineFileAst::Turboprop(_)).then(|| define_turboprop_slots(bld, i));
-        engine_slots.push(DefinedEngine { slots: s, piston, turboprop, propeller });
+        let rocket = match &ast.file {
+            EngineFileAst::Rocket(r) => Some(define_rocket_slots(bld, i, r)),
+            _ => None,
+        };
+        engine_slots.push(DefinedEngine { slots: s, piston, turboprop, propeller, rocket });
     }
     engine_slots
 }
@@ -116,6 +150,10 @@ pub(super) fn lower_engines(bld: &mut Builder, parts: &Parts, engine_slots: &[De
                     s: defined.turboprop.clone().expect("defined with the engine"),
                 })
             }
+            EngineFileAst::Rocket(r) => EngineKind::Rocket(Rocket {
+                p: rocket_params(r, e.nozzle_area.unwrap_or(0.0)),
+                s: defined.rocket.clone().expect("defined with the engine"),
+            }),
         };
         engines.push(Engine {
             name: e.file.name().to_string(),

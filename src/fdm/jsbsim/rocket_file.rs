@@ -1,0 +1,91 @@
+//! The rocket engine (`<rocket_engine>`) and nozzle (`<nozzle>`) files parsed as JSBSim 1.3.3
+//! reads them (FGRocket, FGNozzle): numbers in lbs/s and ft², a solid motor's thrust table
+//! against the propellant burned and its variations. An `<isp>` given as a function is an
+//! issue naming its element (not modelled).
+
+use super::engine_files::{engine_function, number, table_1d, take_number};
+use super::function::FunctionAst;
+use super::xml::{self, Ctx, Loc};
+use std::collections::BTreeMap;
+
+/// A `<rocket_engine>` as read: numbers in JSBSim's units (see [`ROCKET_NUMBERS`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RocketAst {
+    pub name: String,
+    pub numbers: BTreeMap<String, f64>,
+    /// A solid motor's vacuum thrust (lbf) against the propellant burned (lbs).
+    pub thrust_table: Option<(Vec<f64>, Vec<f64>)>,
+    /// `<variation>`: `<thrust>` and `<total_isp>` (fractions; solid motors only, default 0).
+    pub thrust_variation: f64,
+    pub total_isp_variation: f64,
+    pub functions: Vec<FunctionAst>,
+    pub loc: Loc,
+}
+
+/// Rocket numbers (element, the unit JSBSim converts it to).
+pub const ROCKET_NUMBERS: &[(&str, Option<&str>)] = &[
+    ("isp", None),
+    ("builduptime", None),
+    ("maxthrottle", None),
+    ("minthrottle", None),
+    ("slfuelflowmax", Some("LBS/SEC")),
+    ("sloxiflowmax", Some("LBS/SEC")),
+    ("propflowmax", Some("LBS/SEC")),
+    ("mixtureratio", None),
+];
+
+/// Parses a `<rocket_engine>` root for engine number `index`.
+pub fn parse_rocket(c: &mut Ctx, n: roxmltree::Node, index: usize) -> RocketAst {
+    let mut r = RocketAst {
+        name: n.attribute("name").unwrap_or("").to_string(),
+        numbers: BTreeMap::new(),
+        thrust_table: None,
+        thrust_variation: 0.0,
+        total_isp_variation: 0.0,
+        functions: Vec::new(),
+        loc: c.loc(n),
+    };
+    let mut variation = None;
+    for e in xml::elements(n) {
+        let tag = e.tag_name().name();
+        if tag == "isp" && xml::child(e, "function").is_some() {
+            c.err(e, "an <isp> given as a function is not supported (give a number)");
+            continue;
+        }
+        if take_number(c, e, ROCKET_NUMBERS, &mut r.numbers) {
+            continue;
+        }
+        match tag {
+            "thrust_table" => r.thrust_table = r.thrust_table.take().or_else(|| table_1d(c, e)),
+            "variation" => variation = variation.or(Some(e)),
+            "function" => r.functions.extend(engine_function(c, e, index)),
+            "documentation" | "description" => {}
+            other => c.err(e, format!("unsupported element <{other}> in <rocket_engine>")),
+        }
+    }
+    if !r.numbers.contains_key("isp") {
+        c.err(n, "Specific Impulse <isp> must be specified for a rocket engine");
+    }
+    // JSBSim reads the variations of a solid motor only.
+    if let (Some(v), Some(_)) = (variation, &r.thrust_table) {
+        for e in xml::elements(v) {
+            let value = number(c, e, None).unwrap_or(0.0);
+            match e.tag_name().name() {
+                "thrust" => r.thrust_variation = value,
+                "total_isp" => r.total_isp_variation = value,
+                other => c.err(e, format!("unsupported element <{other}> in <variation> (thrust or total_isp)")),
+            }
+        }
+    }
+    r
+}
+
+/// Parses a `<nozzle>` root: its exit area (ft²). JSBSim 1.3.3 reads no other element (the
+/// exit pressure `<pe>` of older files is ignored).
+pub fn parse_nozzle(c: &mut Ctx, n: roxmltree::Node) -> Option<f64> {
+    let area = xml::child_number(c, n, "area", "FT2", "FT2");
+    if area.is_none() {
+        c.err(n, "Fatal Error: Nozzle exit area must be given in nozzle config file.");
+    }
+    area
+}
