@@ -370,6 +370,21 @@ HOST_PROPS: dict[str, tuple[dict[str, float], str]] = {
     "Pterosaur": ({"/controls/flight/wing-fold": 0.0}, "the wing-fold control: wings spread"),
 }
 
+# Rockets: JSBSim's FGRocket does not run while a trim suspends the integration (run_ic, every
+# trim evaluation and its steady-state march), so a rocket's thrust cannot trim it, and JSBSim's
+# full trim fails for every rocket at any condition. These are flown from their reset file's
+# state untrimmed in both programs (compare_jsbsim.py --trim none), engine 0's throttle at
+# `throttle` from 0 s (+0.1 at 15 s) and the same elevator doublet: (condition, reason).
+UNTRIMMED = {
+    "X15": ({"altitude_ft": 40000.0, "mach": 0.78, "heading_deg": 260.0, "throttle": 0.8,
+             "init_props": {"propulsion/tank/contents-lbs": 9470.0, "propulsion/tank[1]/contents-lbs": 8236.0}},
+            "reset01.xml's 40,000 ft and 756 ft/s (Mach 0.78), heading 260°, with its oxidizer and "
+            "fuel tanks filled (the file starts them empty) and the XLR-99 at 0.8 throttle"),
+    "x24b": ({"altitude_ft": 45000.0, "mach": 0.62, "heading_deg": 270.0, "throttle": 0.8},
+             "reset00.xml's 45,000 ft and 600 ft/s (Mach 0.62), heading 270°, tanks as the file "
+             "fills them, the rocket at 0.8 throttle"),
+}
+
 FT_PER = {"FT": 1.0, "M": 3.280839895, "IN": 1.0 / 12.0, "KM": 3280.839895}
 FPS_PER = {"FT/SEC": 1.0, "FT/S": 1.0, "KTS": 1.6878098571, "M/SEC": 3.280839895, "M/S": 3.280839895,
            "KM/H": 0.9113444153}
@@ -704,8 +719,30 @@ def survey_one(name: str, a, root: str, env: dict) -> dict:
                          "same_as_fixed": True}
     for k in CONDITIONS:
         r[k] = groups[k]
+    if name in UNTRIMMED and r["loads"]:
+        r["untrimmed"] = run_untrimmed(name, a, env, time.monotonic() + a.timeout)
     r["seconds"] = round(time.monotonic() - t0, 2)
     return finite(r)
+
+
+def run_untrimmed(name: str, a, env: dict, deadline: float) -> dict:
+    """The untrimmed flight of a rocket (UNTRIMMED) in both programs, compared."""
+    c, _ = UNTRIMMED[name]
+    u = {"condition": c, "match": None, "max_diff": None, "failed_tolerances": [], "error": None}
+    try:
+        rc, so, se = run([a.python, COMPARE, "--aircraft", name, "--ftma", a.ftma, "--python", a.python,
+                          *ic_args(c, name), "--trim=none", f"--throttle={num_arg(c['throttle'])}"],
+                         deadline, env)
+        out = next((json.loads(ln) for ln in so.splitlines() if ln.strip().startswith("{")), None)
+        if out is None or "fly" not in out:
+            u["error"] = (out or {}).get("error") or f"exit {rc}: {last_lines(se, 2)}"
+        else:
+            u["match"] = bool(out["pass"])
+            u["max_diff"] = {k: out["fly"][k]["max_abs_diff"] for k in FLY_TOL}
+            u["failed_tolerances"] = [k for k in FLY_TOL if not out["fly"][k]["max_abs_diff"] <= FLY_TOL[k]]
+    except Timeout:
+        u["error"] = f"timed out after {a.timeout:g} s"
+    return u
 
 
 # --------------------------------------------------------------------------
@@ -951,11 +988,37 @@ def write_md(path: str, meta: dict, results: list[dict]) -> None:
     L.append("")
     for c in CONDITIONS:
         L.append(f"- {summary_line(results, c)}")
+    un = [r for r in results if r.get("untrimmed")]
+    if un:
+        L.append(f"- Rockets, flown untrimmed (JSBSim cannot trim a rocket): {len(un)} compared, "
+                 f"{sum(1 for r in un if r['untrimmed'].get('match'))} match JSBSim.")
     L.append("")
     for c in CONDITIONS:
         L.append(f"## At {COND_TITLE[c]}")
         L.append("")
         table(L, results, c)
+    if un:
+        L.append("## Rockets, flown untrimmed")
+        L.append("")
+        L.append("JSBSim's rocket engine (FGRocket) does not run while the integration is suspended, "
+                 "which it is in `run_ic` and in every trim evaluation (the steady-state march "
+                 "included): its thrust stays at its last value, zero on a fresh start, so the trim's "
+                 "throttle has no effect and JSBSim's full trim of a rocket fails at any condition "
+                 "(ftma models the same). Each rocket is therefore flown from its reset file's state, "
+                 "untrimmed, in both programs (`compare_jsbsim.py --trim none`): engine 0's throttle "
+                 "from 0 s (+0.1 at 15 s), the same elevator doublet, the same tolerances.")
+        L.append("")
+        L.append("| aircraft | condition | matches JSBSim | max Δh (ft) | max ΔMach | max Δα (deg) | max Δθ (deg) | reason when not |")
+        L.append("|---|---|---|---|---|---|---|---|")
+        for r in un:
+            u = r["untrimmed"]
+            c, why = UNTRIMMED[r["aircraft"]]
+            d = u.get("max_diff") or {}
+            cells = [fmt_num(d.get(k), 3) if k in d else "—" for k in FLY_TOL]
+            reason = u.get("error") or ", ".join(u.get("failed_tolerances") or [])
+            L.append(f"| `{r['aircraft']}` | {why} | {'**yes**' if u.get('match') else 'NO'} | "
+                     + " | ".join(cells) + f" | {reason} |")
+        L.append("")
 
     # most common unsupported features, counted once per aircraft
     feat = Counter()

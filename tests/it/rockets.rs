@@ -27,11 +27,17 @@ fn x15_burn_matches_jsbsim() {
         cmd.arg(format!("--init-prop={p}"));
     }
     let o = cmd.args(["--ftma", FTMA, "--python", &py]).output().unwrap();
-    let out: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap_or_else(|e| {
-        panic!("compare_jsbsim: {e}: {}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
-    });
+    let out: serde_json::Value = serde_json::from_slice(&o.stdout)
+        .unwrap_or_else(|e| panic!("compare_jsbsim: {e}: {}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr)));
     let fly = &out["fly"];
-    for k in ["position/h-sl-ft", "velocities/mach", "aero/alpha-deg", "attitude/theta-deg", "propulsion/engine/thrust-lbs", "inertia/weight-lbs"] {
+    for k in [
+        "position/h-sl-ft",
+        "velocities/mach",
+        "aero/alpha-deg",
+        "attitude/theta-deg",
+        "propulsion/engine/thrust-lbs",
+        "inertia/weight-lbs",
+    ] {
         eprintln!("X15 burn, ftma vs JSBSim: max |Δ {k}| = {:.3e}", fly[k]["max_abs_diff"].as_f64().unwrap_or(f64::NAN));
     }
     assert_eq!(out["pass"], true, "{out}");
