@@ -318,14 +318,15 @@ def setup(args, jsbsim):
     ac = resolve_aircraft(args.aircraft, root)
     init_props = parse_init_props(args.init_prop)
     vc_kts = getattr(args, "vc_kts", None)
-    if vc_kts is not None and args.mach is not None:
-        raise OracleError("give --mach or --vc-kts, not both", EXIT_USAGE)
-    if vc_kts is None and args.mach is None:
+    vt_fps = getattr(args, "vt_fps", None)
+    if sum(v is not None for v in (vc_kts, args.mach, vt_fps)) > 1:
+        raise OracleError("give one of --mach, --vc-kts and --vt-fps", EXIT_USAGE)
+    if vc_kts is None and args.mach is None and vt_fps is None:
         args.mach = 0.6  # ftma's default speed
     fdm = load_fdm(jsbsim, root, ac)
     trim_ms = init_and_trim(fdm, jsbsim, ac, args.altitude_ft, args.mach,
                             args.lat_deg, args.lon_deg, args.heading_deg,
-                            args.gamma_deg, init_props, args.trim, vc_kts=vc_kts)
+                            args.gamma_deg, init_props, args.trim, vc_kts=vc_kts, vt_fps=vt_fps)
     return fdm, ac, root, trim_ms
 
 
@@ -364,17 +365,17 @@ def set_steady_wind(fdm, init_props, psi_deg, gamma_deg):
 
 
 def init_and_trim(fdm, jsbsim, ac, alt_ft, mach, lat, lon, psi, gamma,
-                  init_props, mode, vc_kts=None):
-    """Set the IC (speed: ic/vc-kts when vc_kts is given, else ic/mach), start the engines
-    and trim in `mode`."""
-    speed = ("--vc-kts", vc_kts) if vc_kts is not None else ("--mach", mach)
+                  init_props, mode, vc_kts=None, vt_fps=None):
+    """Set the IC (speed: ic/vc-kts when vc_kts is given, ic/vt-fps when vt_fps is, else
+    ic/mach), start the engines and trim in `mode`."""
+    speed = ("--vc-kts", vc_kts) if vc_kts is not None else ("--vt-fps", vt_fps) if vt_fps is not None else ("--mach", mach)
     for what, v in (("--altitude-ft", alt_ft), speed, ("--lat-deg", lat),
                     ("--lon-deg", lon), ("--heading-deg", psi), ("--gamma-deg", gamma)):
         if not math.isfinite(v):
             raise OracleError(f"{what} must be finite", EXIT_USAGE)
-    if vc_kts is not None and not vc_kts > 0:
-        raise OracleError(f"--vc-kts {vc_kts} must be > 0", EXIT_USAGE)
-    speed_text = f"{vc_kts} kt CAS" if vc_kts is not None else f"Mach {mach}"
+    if speed[1] is not None and speed[0] != "--mach" and not speed[1] > 0:
+        raise OracleError(f"{speed[0]} {speed[1]} must be > 0", EXIT_USAGE)
+    speed_text = f"{vc_kts} kt CAS" if vc_kts is not None else f"{vt_fps} ft/s true" if vt_fps is not None else f"Mach {mach}"
     # Order matters: latitude changes the gravity/atmosphere reference, so
     # set position first, then altitude, then the speed (Mach or calibrated
     # airspeed), then angles.
@@ -383,6 +384,8 @@ def init_and_trim(fdm, jsbsim, ac, alt_ft, mach, lat, lon, psi, gamma,
     fdm["ic/h-sl-ft"] = alt_ft
     if vc_kts is not None:
         fdm["ic/vc-kts"] = vc_kts
+    elif vt_fps is not None:
+        fdm["ic/vt-fps"] = vt_fps
     else:
         fdm["ic/mach"] = mach
     fdm["ic/psi-true-deg"] = psi
@@ -963,6 +966,8 @@ def add_common(p):
                    help="Mach number (default 0.6 unless --vc-kts is given)")
     p.add_argument("--vc-kts", type=float, default=None, metavar="KTS",
                    help="calibrated airspeed in kt (sets ic/vc-kts), instead of --mach")
+    p.add_argument("--vt-fps", type=float, default=None, metavar="FPS",
+                   help="true airspeed in ft/s (sets ic/vt-fps), instead of --mach")
     p.add_argument("--lat-deg", type=float, default=0.0)
     p.add_argument("--lon-deg", type=float, default=0.0)
     p.add_argument("--heading-deg", type=float, default=0.0)

@@ -7,6 +7,8 @@ the 30 s flight recorded every 12th frame (a bare `fcs/throttle-cmd-norm` is eng
 throttle, as in JSBSim, so a multi-engine aircraft flies with throttles that differ) (fly.csv), and four consecutive full-state frames
 around t = 6 s (frames.json) for the one-frame test.
 
+Untrimmed free flights (FREE) get fly.csv alone.
+
     python scripts/make_golden.py [--aircraft f16,A4,...]
 """
 
@@ -42,6 +44,20 @@ AT = [
 # case where reading the bare throttle as every engine's parts from JSBSim by 30 ft).
 OWN_CONTROLS = [
     ("global5000-asym", "global5000", "8000", "0.6", [(0, 0, 0.95), (15, -0.03, 0.95)]),
+]
+# Untrimmed free flights from a given state (golden dir, aircraft, oracle IC options, seconds,
+# recorded properties): the ball of JSBSim's ball/reset00.xml (800,000 ft, 23,869.976 ft/s
+# east over 0°/0°) under a 2,000 lbf rocket along its ECI velocity (an INERTIAL external force
+# whose direction the FCS computes from velocities/eci-*-fps), every 120th frame (fly.csv).
+FREE = [
+    ("ball-rocket", "ball",
+     ["--altitude-ft", "800000", "--vt-fps", "23869.9759596", "--heading-deg", "90", "--trim", "none",
+      "--init-prop", "propulsion/rocket_thrust=2000"], "30",
+     ["position/h-sl-ft", "velocities/vt-fps", "aero/alpha-deg", "attitude/theta-deg",
+      "velocities/eci-x-fps", "velocities/eci-y-fps", "velocities/eci-z-fps",
+      "velocities/eci-velocity-mag-fps", "external_reactions/rocket/x", "external_reactions/rocket/y",
+      "external_reactions/rocket/z", "forces/fbx-external-lbs", "forces/fby-external-lbs",
+      "forces/fbz-external-lbs", "position/long-gc-deg"]),
 ]
 RECORD = [
     "position/h-sl-ft", "velocities/mach", "velocities/vt-fps", "aero/alpha-deg", "aero/beta-deg",
@@ -83,14 +99,23 @@ def run(cmd: list[str]) -> str:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--aircraft", default=",".join(AIRCRAFT + [o[0] for o in OWN] + [o[0] for o in AT] + [o[0] for o in OWN_CONTROLS]))
+    ap.add_argument("--aircraft", default=",".join(AIRCRAFT + [o[0] for o in OWN] + [o[0] for o in AT] + [o[0] for o in OWN_CONTROLS] + [o[0] for o in FREE]))
     a = ap.parse_args()
     py = sys.executable
+    free = {o[0]: o[1:] for o in FREE}
     cases = {ac: (ac, "8000", "0.6") for ac in AIRCRAFT}
     cases.update({o[0]: (os.path.join(HERE, "..", o[1]), o[2], o[3]) for o in OWN})
     cases.update({o[0]: (o[1], o[2], o[3]) for o in AT + OWN_CONTROLS})
     rows_of = {o[0]: o[4] for o in OWN_CONTROLS}
     for ac in a.aircraft.split(","):
+        if ac in free:
+            aircraft, opts, seconds, record = free[ac]
+            d = os.path.join(OUT, ac)
+            os.makedirs(d, exist_ok=True)
+            run([py, ORACLE, "fly", "--aircraft", aircraft, *opts, "--duration", seconds, "--record", ",".join(record),
+                 "--every", "120", "--out", os.path.join(d, "fly.csv")])
+            print(ac, "ok", file=sys.stderr)
+            continue
         aircraft, alt, mach = cases[ac]
         d = os.path.join(OUT, ac)
         os.makedirs(d, exist_ok=True)

@@ -179,6 +179,7 @@ fn derived() {
     put(B_H_AGL_FT, agl);
     put(B_H_AGL_KM, agl * 0.0003048);
     put(B_H_DOT, -vned.z);
+    eci_velocities(sin_lat, cos_lat, lon, h, vned);
 }
 
 fn accelerations() {

@@ -434,11 +434,14 @@ pub struct AircraftIc {
     #[arg(long, default_value_t = 8000.0)]
     pub altitude_ft: f32,
     /// Mach number.
-    #[arg(long, conflicts_with = "vc_kts")]
+    #[arg(long, conflicts_with_all = ["vc_kts", "vt_fps"])]
     pub mach: Option<f32>,
     /// Calibrated airspeed (kt), instead of --mach.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "vt_fps")]
     pub vc_kts: Option<f32>,
+    /// True airspeed (ft/s), instead of --mach (JSBSim's ic/vt-fps; e.g. an orbit's 23,870).
+    #[arg(long)]
+    pub vt_fps: Option<f32>,
     /// Geodetic latitude (deg).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub lat_deg: f32,

@@ -1,5 +1,5 @@
 //! The aircraft and start flags of `ftma trim` and `ftma fly` (`--aircraft`, `--altitude-ft`,
-//! `--mach`/`--vc-kts`, `--init-prop`, `--trim`), checked and turned into the library's
+//! `--mach`/`--vc-kts`/`--vt-fps`, `--init-prop`, `--trim`), checked and turned into the library's
 //! [`Start`], then flown to the start by [`crate::fdm::start::start`].
 
 use crate::cli::{AircraftIc, TrimChoice};
@@ -19,11 +19,12 @@ pub fn load_model(a: &AircraftIc) -> Result<Arc<Model>, Error> {
 
 /// The initial condition the flags describe.
 pub fn initial_condition(a: &AircraftIc) -> Result<InitialCondition, Error> {
-    let speed = match (a.mach, a.vc_kts) {
-        (Some(m), None) => Speed::Mach(m),
-        (None, Some(v)) => Speed::VcKts(v),
-        (None, None) => Speed::Mach(0.6),
-        (Some(_), Some(_)) => return Err(Error::Usage("give --mach or --vc-kts, not both".into())),
+    let speed = match (a.mach, a.vc_kts, a.vt_fps) {
+        (Some(m), None, None) => Speed::Mach(m),
+        (None, Some(v), None) => Speed::VcKts(v),
+        (None, None, Some(v)) => Speed::VtFps(v),
+        (None, None, None) => Speed::Mach(0.6),
+        _ => return Err(Error::Usage("give one of --mach, --vc-kts and --vt-fps".into())),
     };
     for (name, v) in
         [("--altitude-ft", a.altitude_ft), ("--lat-deg", a.lat_deg), ("--heading-deg", a.heading_deg), ("--gamma-deg", a.gamma_deg)]
@@ -32,12 +33,15 @@ pub fn initial_condition(a: &AircraftIc) -> Result<InitialCondition, Error> {
             return Err(Error::Usage(format!("{name} must be a finite number")));
         }
     }
-    if !crate::fdm::atmosphere::supports(a.altitude_ft as f64) {
+    // Above the table the atmosphere is the last layer's extrapolation, as in JSBSim.
+    let above_table =
+        a.altitude_ft > crate::fdm::atmosphere::MAX_ALTITUDE_FT && a.altitude_ft <= crate::fdm::atmosphere::IC_MAX_ALTITUDE_FT;
+    if !crate::fdm::atmosphere::supports(a.altitude_ft as f64) && !above_table {
         return Err(Error::Usage(format!(
             "--altitude-ft {} is outside the standard atmosphere's range [{}, {}] ft",
             a.altitude_ft,
             crate::fdm::atmosphere::MIN_ALTITUDE_FT,
-            crate::fdm::atmosphere::MAX_ALTITUDE_FT
+            crate::fdm::atmosphere::IC_MAX_ALTITUDE_FT
         )));
     }
     if a.lat_deg.abs() > 89.0 {
@@ -46,6 +50,7 @@ pub fn initial_condition(a: &AircraftIc) -> Result<InitialCondition, Error> {
     match speed {
         Speed::Mach(m) if !(m > 0.0 && m < 10.0) => return Err(Error::Usage(format!("--mach {m} is out of range (0, 10)"))),
         Speed::VcKts(v) if !(v > 0.0 && v < 3000.0) => return Err(Error::Usage(format!("--vc-kts {v} is out of range"))),
+        Speed::VtFps(v) if !(v > 0.0 && v < 40_000.0) => return Err(Error::Usage(format!("--vt-fps {v} is out of range (0, 40000)"))),
         _ => {}
     }
     let mut ic = InitialCondition::new(a.altitude_ft, speed);

@@ -33,6 +33,11 @@ pub const MIN_ALTITUDE_FT: f32 = -5_000.0;
 /// geopotential, about 302,900 ft geometric; above it the last layer is extrapolated).
 pub const MAX_ALTITUDE_FT: f32 = 302_000.0;
 
+/// The highest altitude (ft) an initial condition of `ftma trim`/`fly` may take: above the
+/// table JSBSim's standard atmosphere (and this one) goes on with the last, isothermal layer,
+/// which is what an orbiting model (JSBSim's ball, at 800,000 ft) flies in.
+pub const IC_MAX_ALTITUDE_FT: f32 = 1_000_000.0;
+
 /// Whether a geometric altitude (ft) lies in the range the model supports (NaN does not).
 pub fn supports(h_ft: f64) -> bool {
     (MIN_ALTITUDE_FT as f64..=MAX_ALTITUDE_FT as f64).contains(&h_ft)

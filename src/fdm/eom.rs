@@ -132,7 +132,7 @@ pub fn propagate(l: &mut Lane, dt: f32) {
 }
 
 /// Quantities FGPropagate derives from the state after integrating: body velocities and
-/// rates, Euler angles, position properties. (Air-relative velocities and rates, Euler
+/// rates, Euler angles, position properties, the ECI velocity. (Air-relative velocities and rates, Euler
 /// rates and the ground track are FGAuxiliary's, computed later in the frame.)
 pub fn derived(l: &mut Lane) {
     let (sin_lat, cos_lat) = lat_sc(l);
@@ -165,6 +165,7 @@ pub fn derived(l: &mut Lane) {
     l.s(b::H_AGL_FT, agl);
     l.s(b::H_AGL_KM, agl * 0.000_304_8);
     l.s(b::H_DOT, -vned.z);
+    crate::fdm::eci::velocities(l);
 }
 
 /// FGAccelerations: sums the forces and moments and writes the derivatives the next

@@ -2,8 +2,9 @@
 //! (FGExternalReactions): axis sums → body forces, and moments transferred from the
 //! aerodynamic reference point (or force location) to the CG.
 
+use crate::fdm::eci;
 use crate::fdm::eom::{dcm_n2b, quat};
-use crate::fdm::ir::{ForceAxes, Frame, Model};
+use crate::fdm::ir::{ExternalKind, ForceAxes, Frame, Model};
 use crate::fdm::lane::Lane;
 use crate::fdm::mass::structural_to_body;
 use crate::fdm::props::b;
@@ -34,7 +35,7 @@ pub fn stability_to_body(alpha: f32, v: Vec3) -> Vec3 {
 
 fn to_body(frame: Frame, alpha: f32, beta: f32, v: Vec3) -> Vec3 {
     match frame {
-        Frame::Body | Frame::Local => v,
+        Frame::Body | Frame::Local | Frame::Inertial => v,
         Frame::Stability => stability_to_body(alpha, v),
         Frame::Wind => wind_to_body(alpha, beta, v),
     }
@@ -91,7 +92,10 @@ pub fn aerodynamics(l: &mut Lane, m: &Model) {
     l.set_v3([b::L_AERO, b::M_AERO, b::N_AERO], mb + r.cross(fb));
 }
 
-/// Sums the external forces for one lane.
+/// Sums the external forces and moments for one lane (FGExternalReactions): each
+/// magnitude times its direction, turned from its frame into body axes (FGForce's
+/// Transform: LOCAL by Tl2b, WIND by Tw2b, INERTIAL by Ti2b); a force also adds r × F about
+/// the CG, a moment is only itself.
 pub fn external(l: &mut Lane, m: &Model) {
     let mut f = Vec3::ZERO;
     let mut mo = Vec3::ZERO;
@@ -99,20 +103,28 @@ pub fn external(l: &mut Lane, m: &Model) {
         let cg = l.v3([b::CG_X, b::CG_Y, b::CG_Z]);
         let c = dcm_n2b(quat(l));
         let (alpha, beta) = (l.g(b::ALPHA_RAD), l.g(b::BETA_RAD));
+        let (sin_lat, cos_lat) = (l.g(b::LAT0) + l.g(b::DLAT)).sin_cos();
+        let eci_axes = eci::ned_axes(sin_lat, cos_lat, eci::eci_longitude(l.g(b::LON0) + l.g(b::DLON), l.g(b::SIM_TIME)));
         for x in &m.external {
             let mag = l.g(x.magnitude);
             if mag == 0.0 {
                 continue;
             }
             let v = mag * l.v3(x.direction);
-            let fb = match x.frame {
+            let vb = match x.frame {
                 Frame::Local => c * v,
+                Frame::Inertial => c * eci::eci_to_ned(&eci_axes, v),
                 other => to_body(other, alpha, beta, v),
             };
-            let loc = x.location;
-            let r = structural_to_body(Vec3::new(loc[0] as f32, loc[1] as f32, loc[2] as f32), cg);
-            f += fb;
-            mo += r.cross(fb);
+            match x.kind {
+                ExternalKind::Force => {
+                    let loc = x.location;
+                    let r = structural_to_body(Vec3::new(loc[0] as f32, loc[1] as f32, loc[2] as f32), cg);
+                    f += vb;
+                    mo += r.cross(vb);
+                }
+                ExternalKind::Moment => mo += vb,
+            }
         }
     }
     l.set_v3([b::FBX_EXT, b::FBY_EXT, b::FBZ_EXT], f);

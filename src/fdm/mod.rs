@@ -8,6 +8,7 @@ pub mod atmosphere;
 pub mod aux;
 pub mod cpu;
 pub mod earth;
+pub mod eci;
 pub mod eom;
 pub mod forces;
 pub mod ic;

@@ -126,6 +126,11 @@ builtins! {
     SEA_LEVEL_RADIUS = "inertial/sea-level-radius_ft", 0.0, Computed;
     VG = "velocities/vg-fps", 0.0, Computed;
     NED_VEL_MAG = "velocities/ned-velocity-mag-fps", 0.0, Computed;
+    // FGPropagate's inertial velocity in ECI axes (src/fdm/eci.rs)
+    ECI_VX = "velocities/eci-x-fps", 0.0, Computed;
+    ECI_VY = "velocities/eci-y-fps", 0.0, Computed;
+    ECI_VZ = "velocities/eci-z-fps", 0.0, Computed;
+    ECI_VMAG = "velocities/eci-velocity-mag-fps", 0.0, Computed;
     VT = "velocities/vt-fps", 0.0, Computed;
     VTRUE_FPS = "velocities/vtrue-fps", 0.0, Computed;
     VTRUE_KTS = "velocities/vtrue-kts", 0.0, Computed;

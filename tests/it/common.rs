@@ -39,6 +39,7 @@ pub fn aircraft_ic(aircraft: &str, altitude_ft: f32, mach: f32) -> ftma::cli::Ai
         altitude_ft,
         mach: Some(mach),
         vc_kts: None,
+        vt_fps: None,
         lat_deg: 0.0,
         lon_deg: 0.0,
         heading_deg: 0.0,

@@ -10,6 +10,7 @@ mod batch_compaction;
 mod bench_cli;
 mod completions;
 mod envelope;
+mod external_reactions;
 mod fcs_components;
 mod gpu_kernels;
 mod gpu_parity;

@@ -11,8 +11,10 @@ pub enum Frame {
     Body,
     Stability,
     Wind,
-    /// Local NED (external forces only).
+    /// Local NED (external reactions only).
     Local,
+    /// JSBSim's ECI frame (external reactions only; FGForce's Ti2b, see src/fdm/eci.rs).
+    Inertial,
 }
 
 /// The force axis system of an `<aerodynamics>` section.
@@ -175,15 +177,29 @@ pub struct Engine {
     pub slots: EngineSlots,
 }
 
-/// An `<external_reactions>` force: magnitude times a unit direction, at a location.
+/// What an external reaction applies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExternalKind {
+    /// A force (lbs) at a location; it also moves the CG's moment by r × F.
+    Force,
+    /// A pure moment (lbs·ft) about the CG.
+    Moment,
+}
+
+/// An `<external_reactions>` force or moment (FGExternalForce): the magnitude slot times the
+/// direction slots, turned from its frame into body axes; a force acts at a location.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExternalForce {
     pub name: String,
+    pub kind: ExternalKind,
     pub frame: Frame,
-    /// Location, structural frame (in).
+    /// Location, structural frame (in); zero for a moment.
     pub location: [f64; 3],
-    /// Direction slots (normalised at use).
+    /// Direction slots, used as they are (JSBSim normalises the file's direction once, at
+    /// load; a value written later is taken unnormalised).
     pub direction: [Slot; 3],
+    /// Magnitude (lbs for a force, lbs·ft for a moment): a property, or the internal slot the
+    /// magnitude function writes in the aerodynamics phase.
     pub magnitude: Slot,
 }
 

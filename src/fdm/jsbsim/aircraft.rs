@@ -28,15 +28,6 @@ pub struct PointMassAst {
     pub own_inertia: [f64; 3],
 }
 
-/// An external force as read.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ExternalAst {
-    pub name: String,
-    pub frame: Frame,
-    pub location: [f64; 3],
-    pub direction: [f64; 3],
-}
-
 /// A tank as read.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TankAst {
@@ -226,46 +217,18 @@ pub fn parse_contacts(n: roxmltree::Node) -> Vec<(String, bool)> {
         .collect()
 }
 
-fn parse_frame(c: &mut Ctx, e: roxmltree::Node, attr: Option<&str>, allow_local: bool) -> Option<Frame> {
+/// An aerodynamic axis's frame (BODY, STABILITY or WIND).
+fn parse_frame(c: &mut Ctx, e: roxmltree::Node, attr: Option<&str>) -> Option<Frame> {
     match attr.map(|s| s.to_ascii_uppercase()) {
         None => None,
         Some(s) if s == "BODY" => Some(Frame::Body),
         Some(s) if s == "STABILITY" => Some(Frame::Stability),
         Some(s) if s == "WIND" => Some(Frame::Wind),
-        Some(s) if s == "LOCAL" && allow_local => Some(Frame::Local),
         Some(s) => {
             c.err(e, format!("unsupported frame '{s}'"));
             None
         }
     }
-}
-
-/// Parses `<external_reactions>`.
-pub fn parse_external(c: &mut Ctx, n: roxmltree::Node) -> (Vec<ExternalAst>, Vec<fcs::Declared>) {
-    let mut out = Vec::new();
-    let mut declared = Vec::new();
-    for e in xml::elements(n) {
-        match e.tag_name().name() {
-            "force" => {
-                let name = e.attribute("name").unwrap_or("").to_string();
-                let frame = parse_frame(c, e, e.attribute("frame"), true).unwrap_or(Frame::Body);
-                let location = xml::child(e, "location").map(|l| xml::triple(c, l, ["x", "y", "z"], "IN", "IN")).unwrap_or([0.0; 3]);
-                let direction = xml::child(e, "direction").map(|d| xml::triple(c, d, ["x", "y", "z"], "", "")).unwrap_or([0.0; 3]);
-                if xml::child(e, "function").is_some() {
-                    c.err(e, "external forces driven by a <function> are not supported");
-                }
-                out.push(ExternalAst { name, frame, location, direction });
-            }
-            "property" => declared.push(fcs::Declared {
-                name: canonical(&xml::text(e)),
-                value: e.attribute("value").and_then(xml::parse_number).unwrap_or(0.0),
-                loc: c.loc(e),
-            }),
-            "documentation" | "description" => {}
-            other => c.err(e, format!("unsupported element <{other}> in <external_reactions>")),
-        }
-    }
-    (out, declared)
 }
 
 /// Parses a `<tank>`.
@@ -414,7 +377,7 @@ pub fn parse_aero(c: &mut Ctx, n: roxmltree::Node) -> AeroAst {
             }),
             "axis" => {
                 let name = e.attribute("name").unwrap_or("").to_ascii_uppercase();
-                let frame = parse_frame(c, e, e.attribute("frame"), false);
+                let frame = parse_frame(c, e, e.attribute("frame"));
                 let mut functions = Vec::new();
                 for f in xml::elements(e) {
                     match f.tag_name().name() {

@@ -143,12 +143,18 @@ pub const PROPELLER_NUMBERS: &[(&str, Option<&str>)] = &[
     ("cp_factor", None),
 ];
 
-/// A number element converted to `target` (None: as written; `unit` must then be absent).
+/// Number elements whose `unit` attribute JSBSim ignores: FGPiston reads `<starter-torque>`
+/// with FindElementValueAsNumber, which takes the text as a plain number (lb·ft) whatever
+/// the unit says (eng_PegasusXc writes `unit="LB*FT"`). ftma reads it the same way.
+const UNIT_IGNORED: &[&str] = &["starter-torque"];
+
+/// A number element converted to `target` (None: as written; `unit` must then be absent,
+/// except on the elements of [`UNIT_IGNORED`]).
 fn number(c: &mut Ctx, e: roxmltree::Node, target: Option<&str>) -> Option<f64> {
     match target {
         Some(t) => xml::number_in(c, e, t, t),
         None => {
-            if let Some(u) = e.attribute("unit") {
+            if let Some(u) = e.attribute("unit").filter(|_| !UNIT_IGNORED.contains(&e.tag_name().name())) {
                 c.err(e, format!("unit '{u}' is not read on <{}> (JSBSim reads it as a plain number)", e.tag_name().name()));
                 return None;
             }

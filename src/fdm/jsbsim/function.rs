@@ -151,12 +151,34 @@ pub enum Expr {
     },
 }
 
+/// A 2-D table's data: row keys, column keys, values row-major.
+pub type Page = (Vec<f64>, Vec<f64>, Vec<f64>);
+
+/// A 3-D table's data: its breakpoints and, at each, a 2-D page.
+pub type Pages = (Vec<f64>, Vec<Page>);
+
 /// The data of a table.
 #[derive(Debug, Clone, PartialEq)]
 pub enum TableData {
-    D1 { keys: Vec<f64>, values: Vec<f64> },
-    D2 { rows: Vec<f64>, cols: Vec<f64>, data: Vec<f64> },
-    D3 { breakpoints: Vec<f64>, pages: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> },
+    D1 {
+        keys: Vec<f64>,
+        values: Vec<f64>,
+    },
+    D2 {
+        rows: Vec<f64>,
+        cols: Vec<f64>,
+        data: Vec<f64>,
+    },
+    D3 {
+        breakpoints: Vec<f64>,
+        pages: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)>,
+    },
+    /// A fourth input (`lookup="axis4"`) selects and blends 3-D sub-tables: each outer
+    /// `<tableData breakPoint>` holds the `<tableData breakPoint>` pages of one 3-D table.
+    D4 {
+        breakpoints: Vec<f64>,
+        cubes: Vec<Pages>,
+    },
 }
 
 /// A parsed `<table>`: its inputs (row, column, table order) and data.
@@ -294,14 +316,15 @@ pub fn parse_table(c: &mut Ctx, n: roxmltree::Node, ei: Option<usize>) -> Option
             return None;
         }
     }
-    let mut vars: [Option<PropRef>; 3] = [None, None, None];
+    let mut vars: [Option<PropRef>; 4] = [None, None, None, None];
     for v in xml::children(n, "independentVar") {
         let which = match v.attribute("lookup").unwrap_or("row") {
             "row" => 0,
             "column" => 1,
             "table" => 2,
+            "axis4" => 3,
             other => {
-                c.err(v, format!("unsupported lookup '{other}' (row, column or table)"));
+                c.err(v, format!("unsupported lookup '{other}' (row, column, table or axis4)"));
                 return None;
             }
         };
@@ -314,7 +337,9 @@ pub fn parse_table(c: &mut Ctx, n: roxmltree::Node, ei: Option<usize>) -> Option
         c.err(n, "table without <tableData>");
         return None;
     }
-    let dims = if vars[2].is_some() {
+    let dims = if vars[3].is_some() {
+        4
+    } else if vars[2].is_some() {
         3
     } else if vars[1].is_some() {
         2
@@ -322,7 +347,7 @@ pub fn parse_table(c: &mut Ctx, n: roxmltree::Node, ei: Option<usize>) -> Option
         1
     };
     if vars[..dims].iter().any(|v| v.is_none()) {
-        c.err(n, "table inputs must be row, then column, then table");
+        c.err(n, "table inputs must be row, then column, then table, then axis4");
         return None;
     }
     let vars: Vec<PropRef> = vars.into_iter().flatten().collect();
@@ -335,25 +360,52 @@ pub fn parse_table(c: &mut Ctx, n: roxmltree::Node, ei: Option<usize>) -> Option
             let (rows, cols, data) = parse_2d(c, datas[0])?;
             TableData::D2 { rows, cols, data }
         }
+        3 => {
+            let (breakpoints, pages) = parse_pages(c, n, &datas)?;
+            TableData::D3 { breakpoints, pages }
+        }
         _ => {
             let mut breakpoints = Vec::new();
-            let mut pages = Vec::new();
+            let mut cubes = Vec::new();
             for d in &datas {
                 let Some(bp) = d.attribute("breakPoint").and_then(xml::parse_number) else {
-                    c.err(*d, "3-D table data needs a numeric breakPoint attribute");
+                    c.err(*d, "4-D table data needs a numeric breakPoint attribute");
                     return None;
                 };
+                let inner: Vec<_> = xml::children(*d, "tableData").collect();
+                if inner.is_empty() {
+                    c.err(*d, "4-D table data needs nested <tableData breakPoint> pages");
+                    return None;
+                }
                 breakpoints.push(bp);
-                pages.push(parse_2d(c, *d)?);
+                cubes.push(parse_pages(c, *d, &inner)?);
             }
             if !ascending(&breakpoints) {
                 c.err(n, "table breakpoints are not in ascending order");
                 return None;
             }
-            TableData::D3 { breakpoints, pages }
+            TableData::D4 { breakpoints, cubes }
         }
     };
     Some(TableAst { name, vars, data, loc: c.loc(n) })
+}
+
+fn parse_pages(c: &mut Ctx, n: roxmltree::Node, datas: &[roxmltree::Node]) -> Option<Pages> {
+    let mut breakpoints = Vec::new();
+    let mut pages = Vec::new();
+    for d in datas {
+        let Some(bp) = d.attribute("breakPoint").and_then(xml::parse_number) else {
+            c.err(*d, "3-D table data needs a numeric breakPoint attribute");
+            return None;
+        };
+        breakpoints.push(bp);
+        pages.push(parse_2d(c, *d)?);
+    }
+    if !ascending(&breakpoints) {
+        c.err(n, "table breakpoints are not in ascending order");
+        return None;
+    }
+    Some((breakpoints, pages))
 }
 
 fn numbers(c: &mut Ctx, n: roxmltree::Node, line: &str) -> Option<Vec<f64>> {

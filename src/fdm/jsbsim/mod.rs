@@ -13,6 +13,7 @@
 pub(crate) mod aircraft;
 pub mod embedded;
 pub(crate) mod engine_files;
+pub(crate) mod external;
 pub(crate) mod fcs;
 pub(crate) mod function;
 pub(crate) mod lower;
@@ -33,7 +34,7 @@ pub struct Parts {
     pub metrics: Option<crate::fdm::ir::Metrics>,
     pub mass: aircraft::MassAst,
     pub contacts: Vec<(String, bool)>,
-    pub external: Vec<aircraft::ExternalAst>,
+    pub external: Vec<external::ExternalAst>,
     pub declared: Vec<fcs::Declared>,
     pub engines: Vec<aircraft::EngineAst>,
     pub tanks: Vec<aircraft::TankAst>,
@@ -128,7 +129,7 @@ pub fn read_parts(file: &Path, root: Option<&Path>, issues: &mut Vec<LoadIssue>)
         ));
     }
     for e in find("external_reactions") {
-        let (ext, decl) = aircraft::parse_external(&mut c, e);
+        let (ext, decl) = external::parse_external(&mut c, e);
         parts.external = ext;
         parts.declared.extend(decl);
     }

@@ -5,7 +5,7 @@
 
 use super::literals::{frame_code, lit, opt, u};
 use super::Gen;
-use crate::fdm::ir::Frame;
+use crate::fdm::ir::{ExternalKind, Frame};
 use std::fmt::Write;
 
 impl Gen<'_> {
@@ -205,20 +205,28 @@ impl Gen<'_> {
         if !m.external.is_empty() {
             let any = m.external.iter().map(|x| format!("g({}u) != 0.0", x.magnitude)).collect::<Vec<_>>().join(" || ");
             let _ = writeln!(s, "    if {any} {{\n        let cg = g3(B_CG_X, B_CG_Y, B_CG_Z);\n        let c = frame_dcm;\n        let ab = alpha_beta(g(B_ALPHA_RAD), g(B_BETA_RAD));");
+            if m.external.iter().any(|x| x.frame == Frame::Inertial) {
+                s.push_str(
+                    "        let ti2l = eci_ned_axes(frame_sc.x, frame_sc.y, eci_longitude(g(B_LON0) + g(B_DLON), g(B_SIM_TIME)));\n",
+                );
+            }
             for x in &m.external {
                 let d = x.direction;
-                let fb = match x.frame {
+                let vb = match x.frame {
                     Frame::Local => "mulv(c, v)".to_string(),
+                    Frame::Inertial => "mulv(c, mulv(ti2l, v))".to_string(),
                     other => format!("to_body({}u, ab, v)", frame_code(other)),
+                };
+                let apply = match x.kind {
+                    ExternalKind::Force => {
+                        format!("let r = structural_to_body({}, cg); f += vb; mo += crossv(r, vb);", Self::v3(x.location))
+                    }
+                    ExternalKind::Moment => "mo += vb;".to_string(),
                 };
                 let _ = writeln!(
                     s,
-                    "        {{ let mag = g({}u); if mag != 0.0 {{ let d = g3({}u, {}u, {}u); let v = vec3<f32>(mag * d.x, mag * d.y, mag * d.z); let fb = {fb}; let r = structural_to_body({}, cg); let t = crossv(r, fb); f += fb; mo += t; }} }}",
-                    x.magnitude,
-                    d[0],
-                    d[1],
-                    d[2],
-                    Self::v3(x.location)
+                    "        {{ let mag = g({}u); if mag != 0.0 {{ let d = g3({}u, {}u, {}u); let v = vec3<f32>(mag * d.x, mag * d.y, mag * d.z); let vb = {vb}; {apply} }} }}",
+                    x.magnitude, d[0], d[1], d[2]
                 );
             }
             s.push_str("    }\n");

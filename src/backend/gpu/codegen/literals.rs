@@ -54,6 +54,7 @@ pub(super) fn frame_code(f: Frame) -> u32 {
         Frame::Stability => 1,
         Frame::Wind => 2,
         Frame::Local => 3,
+        Frame::Inertial => 4,
     }
 }
 

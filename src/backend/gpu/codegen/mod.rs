@@ -38,6 +38,7 @@ pub const FIXED: &[(&str, &str)] = &[
     ("rng.wgsl", include_str!("../../../../shaders/rng.wgsl")),
     ("atmosphere.wgsl", include_str!("../../../../shaders/atmosphere.wgsl")),
     ("earth.wgsl", include_str!("../../../../shaders/earth.wgsl")),
+    ("eci.wgsl", include_str!("../../../../shaders/eci.wgsl")),
     ("eom.wgsl", include_str!("../../../../shaders/eom.wgsl")),
     ("aux.wgsl", include_str!("../../../../shaders/aux.wgsl")),
     ("mass.wgsl", include_str!("../../../../shaders/mass.wgsl")),

@@ -70,7 +70,8 @@ impl Gen<'_> {
         off
     }
 
-    /// An expression for a table (D1/D2); D3 pages of D3 are not supported.
+    /// An expression for a table. A 3-D table inside a 4-D one is a `select` chain over its
+    /// pages (each page's lookup evaluated: such tables are small).
     fn table_expr(&mut self, t: &Table) -> Result<String, Error> {
         Ok(match t {
             Table::D1 { row, values } => {
@@ -83,7 +84,19 @@ impl Gen<'_> {
                 let nr = data.len() as u32 / nc;
                 format!("table2({off}u, {nr}u, {nc}u, {}u, {}u, {}u, {}u)", row.index, row.frac, col.index, col.frac)
             }
-            Table::D3 { .. } => return Err(Error::Usage("GPU backend: a 3-D table page of a 3-D table is not supported".into())),
+            Table::D3 { page, pages } => {
+                let exprs = pages.iter().map(|p| self.table_expr(p)).collect::<Result<Vec<_>, _>>()?;
+                if exprs.len() < 2 {
+                    return Ok(exprs.first().cloned().unwrap_or_else(|| "0.0".into()));
+                }
+                let fp = format!("g({}u)", page.frac);
+                let mut e = "0.0".to_string();
+                for k in (0..exprs.len() - 1).rev() {
+                    let (lo, hi) = (&exprs[k], &exprs[k + 1]);
+                    e = format!("select({e}, {lo} + {fp} * ({hi} - {lo}), gi({}u) == {k}u)", page.index);
+                }
+                e
+            }
         })
     }
 

@@ -2,7 +2,7 @@
 //! function language as folded arithmetic or an op, random numbers, and tables with their
 //! inputs located on shared breakpoint axes (a located input reused within a phase).
 
-use super::super::function::{Expr, FnOp, TableAst, TableData};
+use super::super::function::{Expr, FnOp, Page, TableAst, TableData};
 use super::super::xml::Loc;
 use super::builder::{Builder, Phase, Val};
 use crate::fdm::ir::{BinFn, Located, Op, Random, Slot, Table, UnFn};
@@ -155,6 +155,22 @@ impl Builder {
         l
     }
 
+    /// A 3-D table: 2-D pages of `row` × `col` at the `page` input's breakpoints.
+    fn cube(&mut self, row: Slot, col: Slot, page: Slot, breakpoints: &[f64], pages: &[Page], phase: Phase) -> Table {
+        let f = |v: &[f64]| v.iter().map(|x| *x as f32).collect::<Vec<f32>>();
+        let located = self.locate(page, breakpoints, phase);
+        let pages = pages
+            .iter()
+            .map(|(r, c, d)| Table::D2 {
+                row: self.locate(row, r, phase),
+                col: self.locate(col, c, phase),
+                cols: c.len() as u32,
+                data: f(d),
+            })
+            .collect();
+        Table::D3 { page: located, pages }
+    }
+
     pub(super) fn table(&mut self, t: &TableAst, phase: Phase) -> Val {
         let mut inputs = Vec::new();
         for v in &t.vars {
@@ -170,17 +186,10 @@ impl Builder {
                 cols: cols.len() as u32,
                 data: f(data),
             },
-            TableData::D3 { breakpoints, pages } => {
-                let page = self.locate(inputs[2], breakpoints, phase);
-                let pages = pages
-                    .iter()
-                    .map(|(r, c, d)| Table::D2 {
-                        row: self.locate(inputs[0], r, phase),
-                        col: self.locate(inputs[1], c, phase),
-                        cols: c.len() as u32,
-                        data: f(d),
-                    })
-                    .collect();
+            TableData::D3 { breakpoints, pages } => self.cube(inputs[0], inputs[1], inputs[2], breakpoints, pages, phase),
+            TableData::D4 { breakpoints, cubes } => {
+                let page = self.locate(inputs[3], breakpoints, phase);
+                let pages = cubes.iter().map(|(bp, pg)| self.cube(inputs[0], inputs[1], inputs[2], bp, pg, phase)).collect();
                 Table::D3 { page, pages }
             }
         };

@@ -11,7 +11,7 @@
 //! `builder` (slot allocation, name resolution, functions), `fold` (constant folding and
 //! common subexpressions), `expr` (function expressions and tables), `components` (each
 //! flight-control component), `channels` (the FCS phase and channel gates), `propulsion`
-//! (tanks and engines), `aero` (the aerodynamic axes), `mass` (metrics, point masses,
+//! (tanks and engines), `aero` (the aerodynamic axes), `external` (external reactions), `mass` (metrics, point masses,
 //! inertia).
 
 mod aero;
@@ -20,6 +20,7 @@ mod channels;
 mod components;
 mod engine_names;
 mod expr;
+mod external;
 mod fold;
 mod mass;
 mod piston_prop;
@@ -28,7 +29,7 @@ mod propulsion;
 use super::function::FunctionAst;
 use super::Parts;
 use crate::error::LoadIssue;
-use crate::fdm::ir::{ExternalForce, Model};
+use crate::fdm::ir::Model;
 use builder::{Builder, Phase};
 
 /// The default frame rate's time step (s); used to size time delays.
@@ -42,7 +43,7 @@ pub fn lower(parts: Parts, issues: &mut Vec<LoadIssue>) -> Model {
     define_contacts(&mut bld, &parts);
     let point_masses = mass::define_point_masses(&mut bld, &parts);
     let tanks = propulsion::define_tanks(&mut bld, &parts);
-    let external = define_external(&mut bld, &parts);
+    let external = external::define_external(&mut bld, &parts.external);
     let engine_slots = propulsion::define_engine_slots(&mut bld, &parts);
     declare_properties(&mut bld, &parts);
     channels::define_outputs(&mut bld, &parts);
@@ -50,7 +51,8 @@ pub fn lower(parts: Parts, issues: &mut Vec<LoadIssue>) -> Model {
     // The phases, each with its own op list.
     let fcs_ops = channels::lower_fcs(&mut bld, &parts);
     let (engines, propulsion_ops) = propulsion::lower_engines(&mut bld, &parts, &engine_slots, &tanks);
-    let (aero, aero_ops) = aero::lower_aero(&mut bld, &parts.aero);
+    let (aero, mut aero_ops) = aero::lower_aero(&mut bld, &parts.aero);
+    aero_ops.extend(external::lower_magnitudes(&mut bld, &parts.external, &external));
     let mass = mass::mass_balance(&mut bld, &parts, point_masses);
 
     issues.extend(bld.issues);
@@ -87,21 +89,6 @@ fn define_contacts(bld: &mut Builder, parts: &Parts) {
     }
     let n_contacts = bld.define("gear/num-units", parts.contacts.len() as f64);
     bld.slots[n_contacts as usize].constant = true;
-}
-
-/// Defines each external force's magnitude and (normalised) direction properties.
-fn define_external(bld: &mut Builder, parts: &Parts) -> Vec<ExternalForce> {
-    parts
-        .external
-        .iter()
-        .map(|x| {
-            let norm = (x.direction.iter().map(|v| v * v).sum::<f64>()).sqrt();
-            let dir = if norm > 0.0 { x.direction.map(|v| v / norm) } else { [0.0; 3] };
-            let magnitude = bld.define(&format!("external_reactions/{}/magnitude", x.name), 0.0);
-            let direction = [0, 1, 2].map(|k| bld.define(&format!("external_reactions/{}/{}", x.name, ["x", "y", "z"][k]), dir[k]));
-            ExternalForce { name: x.name.clone(), frame: x.frame, location: x.location, direction, magnitude }
-        })
-        .collect()
 }
 
 /// The `<property>` declarations of every section, with their initial values (a value of 0
@@ -150,6 +137,9 @@ fn register_functions(bld: &mut Builder, parts: &Parts) {
         }
     }
     for f in &parts.aero.functions {
+        register_fn(bld, f, Phase::Aero);
+    }
+    for f in parts.external.iter().filter_map(|x| x.function.as_ref()) {
         register_fn(bld, f, Phase::Aero);
     }
     for ax in &parts.aero.axes {
