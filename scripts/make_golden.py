@@ -21,7 +21,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 ORACLE = os.path.join(HERE, "jsbsim_oracle.py")
 OUT = os.path.join(HERE, "..", "tests", "golden")
-AIRCRAFT = ["f16", "A4", "F4N", "T38", "737", "global5000"]
+AIRCRAFT = ["f16", "A4", "F4N", "T38", "737", "global5000", "Concorde"]
 # The project's own aircraft, at the task's start and goal conditions: (golden dir, aircraft, ft, Mach).
 OWN = [
     ("x31a-8000", "configs/aircraft/x31a/x31a.xml", "8000", "0.6"),

@@ -79,7 +79,9 @@ fn aerodynamics() {
     mb += to_body(mf.y, ab, vec3<f32>(0.0, g(AERO_MOMENT_Y), 0.0));
     mb += to_body(mf.z, ab, vec3<f32>(0.0, 0.0, g(AERO_MOMENT_Z)));
     let cg = g3(B_CG_X, B_CG_Y, B_CG_Z);
-    let r = structural_to_body(g3(B_ARP_X, B_ARP_Y, B_ARP_Z), cg);
+    var r = structural_to_body(g3(B_ARP_X, B_ARP_Y, B_ARP_Z), cg);
+    // The reference point shifted aft by AERO_RP_SHIFT chords (body x points forward).
+    r.x -= g(AERO_RP_SHIFT) * g(B_CBARW);
     let t = crossv(r, fb);
     put(B_L_AERO, mb.x + t.x);
     put(B_M_AERO, mb.y + t.y);

@@ -87,7 +87,9 @@ pub fn aerodynamics(l: &mut Lane, m: &Model) {
         mb += to_body(a.moment_frame[k], alpha, beta, e);
     }
     let cg = l.v3([b::CG_X, b::CG_Y, b::CG_Z]);
-    let r = structural_to_body(l.v3([b::ARP_X, b::ARP_Y, b::ARP_Z]), cg);
+    let mut r = structural_to_body(l.v3([b::ARP_X, b::ARP_Y, b::ARP_Z]), cg);
+    // The reference point shifted aft by `rp_shift` chords (body x points forward).
+    r.x -= l.g(a.rp_shift) * l.g(b::CBARW);
     l.set_v3([b::L_AERO, b::M_AERO, b::N_AERO], mb + r.cross(fb));
 }
 

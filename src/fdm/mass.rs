@@ -53,6 +53,9 @@ pub fn mass_balance(l: &mut Lane, mb: &MassBalance, tanks: &[Tank]) {
         tw += c;
         tm += c * loc;
         tj = add6(tj, point_inertia(c * LB_TO_SLUG, structural_to_body(loc, cg_old)));
+        if t.sphere != 0.0 {
+            tj.d += Vec3::splat(c * LB_TO_SLUG * t.sphere);
+        }
     }
     let empty = mb.empty_weight as f32;
     let ecg = f(mb.empty_cg);

@@ -15,6 +15,7 @@ pub mod inputs;
 pub mod ir;
 pub mod jsbsim;
 pub mod lane;
+pub mod magnetic;
 pub mod mass;
 pub mod piston;
 pub mod prop_drive;

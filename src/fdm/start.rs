@@ -6,6 +6,7 @@ use crate::error::Error;
 use crate::fdm::cpu::Batch;
 use crate::fdm::ic::{self, InitialCondition};
 use crate::fdm::ir::{Model, Slot};
+use crate::fdm::magnetic;
 use crate::fdm::trim::{self, TrimMode, TrimResult};
 use std::sync::Arc;
 
@@ -52,6 +53,7 @@ pub fn start(model: Arc<Model>, start: &Start) -> Result<(Batch, Option<TrimResu
         }
     }
     ic::initialize(&mut one, &start.ic);
+    magnetic::set_field(&mut one, 0);
     ic::set_running(&mut one);
     let result = match start.trim {
         Some(mode) => Some(trim::trim(&mut one, 0, &start.ic, mode).map_err(|e| match e {

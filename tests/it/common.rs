@@ -17,6 +17,9 @@ pub const CASES: &[(&str, &str, f32, f32)] = &[
     ("T38", "T38", 8000.0, 0.6),
     ("737", "737", 8000.0, 0.6),
     ("global5000", "global5000", 8000.0, 0.6),
+    // Four turbines with an aerodynamic reference point that moves aft with Mach
+    // (`aero_ref_pt_shift_x`) and a flap traverse with a repeated detent.
+    ("Concorde", "Concorde", 8000.0, 0.6),
     // Engine 0's throttle (the bare name, as in JSBSim) to 0.95, engine 1's kept at trim.
     ("global5000-asym", "global5000", 8000.0, 0.6),
     // A piston engine and fixed-pitch propeller, level at its reset01.xml altitude and 90 kt.

@@ -24,6 +24,7 @@ mod plot;
 mod pqn;
 mod property_meaning;
 mod proptest_parsers;
+mod sensors;
 mod sweep;
 mod task_rules;
 mod train_cli;

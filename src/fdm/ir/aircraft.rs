@@ -42,6 +42,10 @@ pub struct Aerodynamics {
     pub alpha_limits: Option<[f32; 2]>,
     /// Stall hysteresis limits from `<hysteresis_limits>` (rad).
     pub hysteresis: Option<[f32; 2]>,
+    /// The aerodynamic reference point's shift aft along the structural x axis, in mean
+    /// chords (`<aero_ref_pt_shift_x>`; a constant 0 slot without one): the moment arm's
+    /// body x is the reference point's less shift × `metrics/cbarw-ft`.
+    pub rp_shift: Slot,
 }
 
 /// A point mass of `<mass_balance>`.
@@ -82,6 +86,9 @@ pub struct Tank {
     pub location: [f64; 3],
     /// Feed priority (0 = not fed from; 1 is highest).
     pub priority: u32,
+    /// The fuel's own inertia per slug about each axis (ft²): FGTank's liquid "shrinking
+    /// snowball", 0.4 × inertia factor × radius², added to Ixx, Iyy and Izz (0 without a radius).
+    pub sphere: f32,
 }
 
 /// Parameters of a `turbine_engine` (JSBSim FGTurbine); units as in JSBSim (lbf, %, pph).

@@ -9,18 +9,20 @@
 //! [`aircraft`].
 //!
 //! This file holds the tables and [`Model`] (the slot type is `slot`); [`ops`] the [`Op`] enum and its
-//! stateless op structs; [`filters`] the stateful components. Everything is re-exported
+//! stateless op structs; [`filters`] the stateful components; [`measure`] what a dedicated sensor measures. Everything is re-exported
 //! here, so `crate::fdm::ir::{Op, Pid, Model, ...}` is the one path to use.
 
 pub mod aircraft;
 pub mod engines;
 pub mod filters;
+pub mod measure;
 pub mod ops;
 mod slot;
 
 pub use aircraft::*;
 pub use engines::*;
 pub use filters::*;
+pub use measure::{Measure, Measured as MeasuredVector, MAG_FIELD};
 pub use ops::*;
 pub use slot::Slot;
 

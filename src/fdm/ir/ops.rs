@@ -4,6 +4,7 @@
 //! (filters, PID, actuator, sensor, kinematic, delay) are in [`super::filters`].
 
 use super::filters::{Actuator, Delay, Kinematic, Lag, LeadLag, Pid, Quantize, SecondOrder, Sensor, Washout};
+use super::measure::Measure;
 use super::slot::Slot;
 
 /// Single-argument functions.
@@ -116,6 +117,9 @@ pub enum Op {
     /// Sensor: lag, noise, drift, gain, bias (JSBSim FGSensor), in that order; delay and
     /// quantisation follow as their own ops.
     Sensor(Sensor),
+    /// A dedicated sensor's measurement: one axis of a body vector (accelerometer, gyro,
+    /// magnetometer), the input of its [`Op::Sensor`].
+    Measure(Measure),
     /// Delay line of `len` frames: out = the input of `len` executions ago.
     Delay(Delay),
     /// Great-circle initial bearing (rad, [0, 2π)) from (lat1, lon1) to (lat2, lon2), all rad;

@@ -47,6 +47,9 @@ pub struct TankAst {
     pub priority: u32,
     /// Fuel density (lbs/gal; JSBSim's default 6.6), from `<density>`.
     pub density: f64,
+    /// `<radius>` (in; 0 when absent) and `<inertia_factor>` (1 when absent).
+    pub radius: f64,
+    pub inertia_factor: f64,
 }
 
 /// Numbers of a `<turbine_engine>` file (JSBSim defaults where absent).
@@ -120,6 +123,8 @@ pub struct AeroAst {
     pub axes: Vec<AxisAst>,
     pub alpha_limits: Option<[f64; 2]>,
     pub hysteresis: Option<[f64; 2]>,
+    /// `<aero_ref_pt_shift_x>`: the function of the reference point's shift aft, in chords.
+    pub rp_shift: Option<FunctionAst>,
 }
 
 /// Parses `<metrics>`.
@@ -298,7 +303,9 @@ pub fn parse_tank(c: &mut Ctx, e: roxmltree::Node) -> TankAst {
     } else if contents > capacity.max(0.0) {
         c.err(e, format!("contents {contents} lbs exceed the capacity {capacity} lbs (swapped?)"));
     }
-    TankAst { location, capacity, contents: contents.min(capacity.max(contents)), unusable, priority, density }
+    let radius = xml::child_number(c, e, "radius", "IN", "IN").unwrap_or(0.0);
+    let inertia_factor = xml::child(e, "inertia_factor").and_then(|p| xml::parse_number(&xml::text(p))).unwrap_or(1.0);
+    TankAst { location, capacity, contents: contents.min(capacity.max(contents)), unusable, priority, density, radius, inertia_factor }
 }
 
 /// Element names a turbine file may hold as numbers.
@@ -443,6 +450,10 @@ pub fn parse_aero(c: &mut Ctx, n: roxmltree::Node) -> AeroAst {
                 let mx = xml::child(e, "max").and_then(|m| xml::parse_number(&xml::text(m))).unwrap_or(0.0);
                 a.hysteresis = Some([mn * k, mx * k]);
             }
+            "aero_ref_pt_shift_x" => match xml::child(e, "function") {
+                Some(f) => a.rp_shift = function::parse_function(c, f, None),
+                None => c.err(e, "<aero_ref_pt_shift_x> needs a <function>"),
+            },
             "documentation" | "description" => {}
             other => c.err(e, format!("unsupported element <{other}> in <aerodynamics>")),
         }

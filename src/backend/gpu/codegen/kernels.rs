@@ -23,6 +23,9 @@ impl Gen<'_> {
                 t.contents,
                 Self::v3(t.location)
             );
+            if t.sphere != 0.0 {
+                let _ = writeln!(s, "    tj.d += vec3<f32>(g({}u) * LB_TO_SLUG * {});", t.contents, lit(t.sphere));
+            }
         }
         let mb = &m.mass;
         let _ = writeln!(s, "    let empty = {};\n    let ecg = {};", lit(mb.empty_weight as f32), Self::v3(mb.empty_cg));

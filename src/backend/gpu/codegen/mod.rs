@@ -51,6 +51,7 @@ pub const FIXED: &[(&str, &str)] = &[
     ("ops_limits.wgsl", include_str!("../../../../shaders/ops_limits.wgsl")),
     ("ops_filters.wgsl", include_str!("../../../../shaders/ops_filters.wgsl")),
     ("ops_navigation.wgsl", include_str!("../../../../shaders/ops_navigation.wgsl")),
+    ("ops_measure.wgsl", include_str!("../../../../shaders/ops_measure.wgsl")),
     ("ops_select.wgsl", include_str!("../../../../shaders/ops_select.wgsl")),
     ("network.wgsl", include_str!("../../../../shaders/network.wgsl")),
     ("policy.wgsl", include_str!("../../../../shaders/policy.wgsl")),

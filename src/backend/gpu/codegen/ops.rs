@@ -5,7 +5,7 @@
 use super::literals::{b, lit, opt};
 use super::Gen;
 use crate::error::Error;
-use crate::fdm::ir::{BinFn, IntegrationRule, Op, Slot, Table, UnFn};
+use crate::fdm::ir::{BinFn, IntegrationRule, MeasuredVector, Op, Slot, Table, UnFn};
 use std::fmt::Write;
 
 /// Axes of at most this many breakpoints are searched with their breakpoints as literals.
@@ -368,6 +368,17 @@ impl Gen<'_> {
                     p.stream,
                     lit(p.dt_mult)
                 )
+            }
+            Op::Measure(p) => {
+                let v3 = |v: [f32; 3]| format!("vec3<f32>({}, {}, {})", lit(v[0]), lit(v[1]), lit(v[2]));
+                let row = v3(p.row);
+                match &p.what {
+                    MeasuredVector::Accel { location } => format!("op_measure_accel({}u, {row}, {});", p.out, v3(*location)),
+                    MeasuredVector::Gyro => format!("op_measure_gyro({}u, {row});", p.out),
+                    MeasuredVector::Mag { field } => {
+                        format!("op_measure_mag({}u, {row}, {}u, {}u, {}u);", p.out, field[0], field[1], field[2])
+                    }
+                }
             }
             Op::Delay(p) => format!("op_delay({}u, {}u, {}u, {}u, {}u);", p.out, p.a, p.buffer, p.len, p.cursor),
             Op::WaypointHeading(p) => format!(

@@ -76,7 +76,7 @@ pub(super) fn model_prelude(out: &mut String, model: &Model) {
     let a = &model.aero;
     let _ = writeln!(
         out,
-        "const AERO_AXES: u32 = {}u;\nconst AERO_FORCE_X: u32 = {}u;\nconst AERO_FORCE_Y: u32 = {}u;\nconst AERO_FORCE_Z: u32 = {}u;\nconst AERO_MOMENT_X: u32 = {}u;\nconst AERO_MOMENT_Y: u32 = {}u;\nconst AERO_MOMENT_Z: u32 = {}u;\nconst AERO_FORCE_FRAME = vec3<u32>({}u, {}u, {}u);\nconst AERO_MOMENT_FRAME = vec3<u32>({}u, {}u, {}u);",
+        "const AERO_AXES: u32 = {}u;\nconst AERO_FORCE_X: u32 = {}u;\nconst AERO_FORCE_Y: u32 = {}u;\nconst AERO_FORCE_Z: u32 = {}u;\nconst AERO_MOMENT_X: u32 = {}u;\nconst AERO_MOMENT_Y: u32 = {}u;\nconst AERO_MOMENT_Z: u32 = {}u;\nconst AERO_RP_SHIFT: u32 = {}u;\nconst AERO_FORCE_FRAME = vec3<u32>({}u, {}u, {}u);\nconst AERO_MOMENT_FRAME = vec3<u32>({}u, {}u, {}u);",
         match a.force_axes {
             ForceAxes::LiftDrag => 0,
             ForceAxes::BodyXyz => 1,
@@ -88,6 +88,7 @@ pub(super) fn model_prelude(out: &mut String, model: &Model) {
         a.moment[0],
         a.moment[1],
         a.moment[2],
+        a.rp_shift,
         frame_code(a.force_frame[0]),
         frame_code(a.force_frame[1]),
         frame_code(a.force_frame[2]),

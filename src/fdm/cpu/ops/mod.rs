@@ -6,7 +6,7 @@
 //! are (each file names its twin): `scalar` (`Un`/`Bin` semantics, ops_scalar.wgsl),
 //! `tables` (breakpoint search and look-ups, tables.wgsl), `limits` (clip, deadband,
 //! aerosurface scale, quantise, ops_limits.wgsl), `filters` (the stateful components,
-//! ops_filters.wgsl), `navigation` (bearing, distance, included angle, ops_navigation.wgsl)
+//! ops_filters.wgsl), `measure` (a dedicated sensor's measurement, ops_measure.wgsl), `navigation` (bearing, distance, included angle, ops_navigation.wgsl)
 //! and `select` (switch, interpolate1d, channel gates, ops_select.wgsl); `columns` holds
 //! the column helpers and `writes` which slots each op writes. The helpers the rest of
 //! the crate uses are re-exported here.
@@ -15,6 +15,7 @@ mod columns;
 mod context;
 mod filters;
 mod limits;
+mod measure;
 mod navigation;
 mod scalar;
 mod select;
@@ -123,6 +124,7 @@ fn run_op(op: &Op, x: &mut [f32], w: usize, ctx: &OpCtx) {
         Op::Saturated { out, a, min, max } => limits::op_saturated(*out, *a, *min, *max, x, w),
         Op::Kinematic(p) => filters::op_kinematic(p, x, w, ctx),
         Op::Sensor(p) => filters::op_sensor(p, x, w, ctx),
+        Op::Measure(p) => measure::op_measure(p, x, w),
         Op::Quantize { out, a, q } => limits::op_quantize(*out, *a, q, x, w),
         Op::Delay(p) => filters::op_delay(p, x, w, ctx),
         Op::WaypointHeading(p) => navigation::op_waypoint_heading(p, x, w),

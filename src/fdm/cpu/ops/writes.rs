@@ -19,6 +19,7 @@ pub fn for_each_write(op: &Op, mut f: impl FnMut(Slot)) {
         | Op::AngleBetween { out, .. }
         | Op::Quantize { out, .. } => f(*out),
         Op::Interpolate1d(p) => f(p.out),
+        Op::Measure(p) => f(p.out),
         Op::Random(p) => f(p.out),
         Op::AeroScale(p) => f(p.out),
         Op::Kinematic(p) => f(p.out),

@@ -5,19 +5,24 @@
 use super::super::function;
 use super::super::xml::{self, Ctx};
 use super::conditions::parse_test;
-use super::types::{Clip, Component, DelaySpec, Kind, Noise, Param};
+use super::sensors::sensor;
+use super::types::{Clip, Component, DelaySpec, Kind, Param};
 use super::values::{number_child, output_name, param_child, param_text};
 use crate::fdm::ir::IntegrationRule;
 use crate::fdm::props::canonical;
 
+/// The property an unnamed component writes (JSBSim's "fcs/" + the empty name: the node `fcs`).
+pub const UNNAMED: &str = "fcs";
+
 /// Parses one component element; unsupported ones are issues.
 pub fn parse_component(c: &mut Ctx, n: roxmltree::Node) -> Option<Component> {
     let tag = n.tag_name().name();
-    let Some(raw_name) = n.attribute("name") else {
-        c.err(n, "component without a name");
-        return None;
+    // JSBSim names an unnamed component "fcs/" + "", i.e. it writes the node `fcs` (which
+    // nothing reads); its `<output>`s are written as usual.
+    let name = match n.attribute("name") {
+        Some(raw_name) => output_name(raw_name),
+        None => UNNAMED.to_string(),
     };
-    let name = output_name(raw_name);
     let outputs = xml::children(n, "output").map(|o| canonical(&xml::text(o))).collect();
     let clip = parse_clip(c, n);
     let delay = parse_delay(c, n);
@@ -60,7 +65,7 @@ pub fn parse_component(c: &mut Ctx, n: roxmltree::Node) -> Option<Component> {
         }
         "waypoint_heading" | "waypoint_distance" => waypoint(c, n, tag)?,
         "angle" => angle(c, n)?,
-        "sensor" => sensor(c, n)?,
+        "sensor" | "accelerometer" | "gyro" | "magnetometer" => sensor(c, n, tag)?,
         other => {
             c.err(n, format!("unsupported flight-control component <{other}>"));
             return None;
@@ -127,8 +132,10 @@ fn kinematic(c: &mut Ctx, n: roxmltree::Node) -> Option<Kind> {
         positions.push(number_child(c, s, "position", 0.0));
         times.push(number_child(c, s, "time", 0.0));
     }
-    if positions.len() < 2 || positions.windows(2).any(|w| w[1] <= w[0]) {
-        c.err(tr, "a traverse needs at least two settings with ascending positions");
+    // JSBSim refuses one setting only; a repeated position is a segment of zero width,
+    // which the motion passes through (the Concorde's flaps).
+    if positions.len() < 2 || positions.windows(2).any(|w| w[1] < w[0]) {
+        c.err(tr, "a traverse needs at least two settings with non-descending positions");
         return None;
     }
     Some(Kind::Kinematic { input: single_input(c, n)?, positions, times, noscale: xml::child(n, "noscale").is_some() })
@@ -233,34 +240,6 @@ fn angle(c: &mut Ctx, n: roxmltree::Node) -> Option<Kind> {
     let (target, k1) = get(c, "target_angle")?;
     let scale = if n.attribute("unit").is_some_and(|u| u.eq_ignore_ascii_case("DEG")) { 180.0 / std::f64::consts::PI } else { 1.0 };
     Some(Kind::Angle { source, target, input_scale: [k0, k1], scale })
-}
-
-/// `<sensor>`: lag, noise, drift, gain, bias, quantisation.
-fn sensor(c: &mut Ctx, n: roxmltree::Node) -> Option<Kind> {
-    let noise = match xml::child(n, "noise") {
-        Some(no) => {
-            let t = xml::text(no);
-            let Some(variation) = xml::parse_number(&t) else {
-                c.err(no, format!("expected a number, found '{t}'"));
-                return None;
-            };
-            let percent = no.attribute("variation").is_some_and(|v| v.eq_ignore_ascii_case("PERCENT"));
-            let gaussian = !no.attribute("distribution").is_some_and(|v| v.eq_ignore_ascii_case("UNIFORM"));
-            Some(Noise { variation, percent, gaussian })
-        }
-        None => None,
-    };
-    let quantize = xml::child(n, "quantization")
-        .map(|q| (number_child(c, q, "bits", 8.0) as u32, number_child(c, q, "min", 0.0), number_child(c, q, "max", 1.0)));
-    Some(Kind::Sensor {
-        input: single_input(c, n)?,
-        lag: xml::child(n, "lag").map(|_| number_child(c, n, "lag", 0.0)),
-        noise,
-        drift_rate: number_child(c, n, "drift_rate", 0.0),
-        bias: number_child(c, n, "bias", 0.0),
-        gain: number_child(c, n, "gain", 1.0),
-        quantize,
-    })
 }
 
 fn single_input(c: &mut Ctx, n: roxmltree::Node) -> Option<Param> {

@@ -53,6 +53,20 @@ pub struct Noise {
     pub gaussian: bool,
 }
 
+/// What a sensor measures before its degradations.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Measured {
+    /// `<sensor>`: its `<input>`.
+    Input(Param),
+    /// `<accelerometer>`: the specific force (ft/s²) at `location` (structural frame, in),
+    /// along `row` (the sensor axis in body axes).
+    Accel { location: [f64; 3], row: [f64; 3] },
+    /// `<gyro>`: the inertial body rates (rad/s) along `row`.
+    Gyro { row: [f64; 3] },
+    /// `<magnetometer>`: the Earth's magnetic field (nT) along `row`.
+    Mag { row: [f64; 3] },
+}
+
 /// What a component computes.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Kind {
@@ -147,7 +161,7 @@ pub enum Kind {
         scale: f64,
     },
     Sensor {
-        input: Param,
+        measured: Measured,
         lag: Option<f64>,
         noise: Option<Noise>,
         drift_rate: f64,

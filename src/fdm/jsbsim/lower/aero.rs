@@ -76,6 +76,17 @@ fn lower_axes(bld: &mut Builder, axes: &[AxisAst], a: &AeroAst) -> Aerodynamics 
             }
         }
     }
+    // FGAerodynamics evaluates the shift after the force axes, before the moments.
+    let rp_shift = match &a.rp_shift {
+        Some(f) => match &f.name {
+            Some(n) => bld.eval_function(n, Phase::Aero),
+            None => {
+                let v = bld.expr(&f.expr, Phase::Aero);
+                bld.slot_of(v)
+            }
+        },
+        None => zero,
+    };
     let f32s = |v: [f64; 2]| [v[0] as f32, v[1] as f32];
     Aerodynamics {
         force_axes,
@@ -85,5 +96,6 @@ fn lower_axes(bld: &mut Builder, axes: &[AxisAst], a: &AeroAst) -> Aerodynamics 
         moment_frame,
         alpha_limits: a.alpha_limits.map(f32s),
         hysteresis: a.hysteresis.map(f32s),
+        rp_shift,
     }
 }

@@ -2,12 +2,12 @@
 //! `<clipto>` and `<delay>`, each component kind as its ops, and the linked surface
 //! properties kept in step after a write.
 
-use super::super::fcs::{Clip, Cmp, Component, DelaySpec, Kind, Param, Test};
+use super::super::fcs::{Clip, Cmp, Component, DelaySpec, Kind, Measured, Param, Test};
 use super::builder::{Builder, Phase, Val};
 use super::DEFAULT_DT;
 use crate::fdm::ir::{
-    Actuator, AeroScale, BinFn, Delay, Kinematic, Lag, LeadLag, Op, Pid, Quantize, SecondOrder, Sensor, SensorNoise, Slot, Washout,
-    Waypoint,
+    Actuator, AeroScale, BinFn, Delay, Kinematic, Lag, LeadLag, Measure, MeasuredVector, Op, Pid, Quantize, SecondOrder, Sensor,
+    SensorNoise, Slot, Washout, Waypoint, MAG_FIELD,
 };
 use crate::fdm::props;
 
@@ -288,8 +288,8 @@ impl Builder {
                 let (source, target) = (self.slot_of(s0), self.slot_of(t0));
                 self.ops.push(Op::AngleBetween { out, source, target, scale: *scale as f32 });
             }
-            Kind::Sensor { input, lag, noise, drift_rate, bias, gain, quantize } => {
-                let x = self.param_slot(input, ph);
+            Kind::Sensor { measured, lag, noise, drift_rate, bias, gain, quantize } => {
+                let x = self.measured(measured);
                 let (lag_x1, lag_y1) = (self.internal("lag-x1", 0.0), self.internal("lag-y1", 0.0));
                 let (drift, started) = (self.internal("drift", 0.0), self.internal("started", 0.0));
                 let stream = self.random_streams;
@@ -326,6 +326,21 @@ impl Builder {
                 self.link(s);
             }
         }
+    }
+
+    /// The slot of a sensor's raw signal: its input, or a [`Op::Measure`] of the body vector
+    /// a dedicated sensor measures.
+    fn measured(&mut self, m: &Measured) -> Slot {
+        let f = |r: &[f64; 3]| r.map(|v| v as f32);
+        let (what, row) = match m {
+            Measured::Input(p) => return self.param_slot(p, Phase::Fcs),
+            Measured::Accel { location, row } => (MeasuredVector::Accel { location: f(location) }, f(row)),
+            Measured::Gyro { row } => (MeasuredVector::Gyro, f(row)),
+            Measured::Mag { row } => (MeasuredVector::Mag { field: MAG_FIELD.map(|n| self.define(n, 0.0)) }, f(row)),
+        };
+        let out = self.temp();
+        self.ops.push(Op::Measure(Measure { out, what, row }));
+        out
     }
 
     /// After a write to a linked surface property, keeps its twin and magnitude in step.

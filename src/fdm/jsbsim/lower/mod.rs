@@ -157,4 +157,7 @@ fn register_functions(bld: &mut Builder, parts: &Parts) {
             register_fn(bld, f, Phase::Aero);
         }
     }
+    if let Some(f) = &parts.aero.rp_shift {
+        register_fn(bld, f, Phase::Aero);
+    }
 }

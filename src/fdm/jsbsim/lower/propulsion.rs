@@ -28,7 +28,14 @@ pub(super) fn define_tanks(bld: &mut Builder, parts: &Parts) -> Vec<Tank> {
             bld.slots[cap as usize].constant = true;
             bld.define(&format!("propulsion/{}/priority", indexed("tank", i)), t.priority as f64);
             bld.define(&format!("propulsion/{}/density-lbs_per_gal", indexed("tank", i)), t.density);
-            Tank { contents, capacity: t.capacity as f32, unusable: t.unusable as f32, location: t.location, priority: t.priority }
+            Tank {
+                contents,
+                capacity: t.capacity as f32,
+                unusable: t.unusable as f32,
+                location: t.location,
+                priority: t.priority,
+                sphere: (0.4 * t.inertia_factor * t.radius * t.radius / 144.0) as f32,
+            }
         })
         .collect();
     let total_fuel: f64 = parts.tanks.iter().map(|t| t.contents).sum();

@@ -1,0 +1,80 @@
+//! Flight-control sensors on the toy aircraft with sensors (tests/data/toy/toy_sensors.xml):
+//! against JSBSim's golden (accelerometers away from the CG and turned, a lagged gyro, the
+//! magnetometer's WMM field, a lagged, scaled, biased and quantised sensor, an unnamed
+//! component; no noise: JSBSim's draws cannot be matched sample by sample), and the GPU
+//! against the CPU, noisy sensors included (both executors draw the same counter-based
+//! numbers).
+
+use crate::common;
+use ftma::cli::{AircraftIc, FlyArgs, TrimChoice};
+use std::path::PathBuf;
+
+fn fly(record: &[&str], backend: &ftma::backend::Backend) -> (Vec<String>, Vec<(f64, Vec<f32>)>) {
+    let toy = common::repo().join("tests/data/toy/toy_sensors.xml");
+    let args = FlyArgs {
+        ic: AircraftIc { aircraft: toy.to_str().unwrap().into(), ..common::aircraft_ic("toy", 8000.0, 0.5) },
+        trim: TrimChoice::Full,
+        duration: 5.0,
+        controls: Some(common::golden("toy-sensors", "controls.csv")),
+        record: record.iter().map(|s| s.to_string()).collect(),
+        every: 12,
+        out: PathBuf::new(),
+        overwrite: false,
+    };
+    let f = ftma::commands::fly::simulate(&args, backend).unwrap_or_else(|e| panic!("{e}"));
+    (f.names, f.rows)
+}
+
+/// Tolerances per recorded sensor (its units). The magnetometer's field is today's (JSBSim
+/// takes the date from the clock), so its golden drifts with the secular variation, some
+/// tens of nT a year: 50 nT.
+const TOL: [(&str, f64); 6] = [
+    ("test/accel-z", 0.005),
+    ("test/accel-x", 0.005),
+    ("test/gyro-y", 1e-5),
+    ("test/mag-x", 50.0),
+    // One quantisation step (40/1024) where the input crosses a step edge.
+    ("test/alpha-sensor", 0.04),
+    ("test/unnamed-sum", 0.005),
+];
+
+#[test]
+fn sensors_match_jsbsim_golden() {
+    let jsb = common::read_csv(&common::golden("toy-sensors", "fly.csv"));
+    let names: Vec<&str> = TOL.iter().map(|t| t.0).collect();
+    let (got, rows) = fly(&names, &ftma::backend::Backend::Cpu);
+    assert_eq!(rows.len(), jsb.1.len());
+    let mut bad = vec![];
+    for (name, tol) in TOL {
+        let (k, c) = (got.iter().position(|h| h == name).unwrap(), jsb.0.iter().position(|h| h == name).unwrap());
+        let d = rows.iter().zip(&jsb.1).map(|(a, b)| (a.1[k] as f64 - b[c]).abs()).fold(0.0, f64::max);
+        eprintln!("{name}: max |Δ| against JSBSim {d:.3e} (tolerance {tol})");
+        if d > tol {
+            bad.push(format!("{name}: {d}"));
+        }
+    }
+    assert!(bad.is_empty(), "{bad:?}");
+}
+
+#[cfg(feature = "gpu")]
+#[test]
+fn sensors_and_their_noise_match_between_cpu_and_gpu() {
+    let Some(ctx) = crate::gpu_support::context_or_skip("sensors_and_their_noise_match_between_cpu_and_gpu") else { return };
+    let names =
+        ["test/accel-z", "test/gyro-y", "test/mag-x", "test/alpha-sensor", "test/q-delayed", "test/noisy-gauss", "test/noisy-uniform"];
+    let (_, cpu) = fly(&names, &ftma::backend::Backend::Cpu);
+    let (_, gpu) = fly(&names, &ftma::backend::Backend::Gpu(ctx));
+    assert_eq!(cpu.len(), gpu.len());
+    // f32 on both; the noise draws are the same numbers, so the noisy sensors differ by as
+    // little as their inputs do.
+    let tol = [1e-3, 1e-5, 0.05, 0.04, 1e-5, 1e-3, 1e-2];
+    let mut moved = [false; 7];
+    for ((t, c), (_, g)) in cpu.iter().zip(&gpu) {
+        for k in 0..names.len() {
+            assert!((c[k] - g[k]).abs() as f64 <= tol[k], "t = {t}: {} CPU {} GPU {}", names[k], c[k], g[k]);
+            moved[k] |= c[k] != cpu[0].1[k];
+        }
+    }
+    // The noise is on: the noisy sensors change from row to row.
+    assert!(moved[5] && moved[6], "{moved:?}");
+}
