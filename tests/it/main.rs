@@ -26,6 +26,7 @@ mod pqn;
 mod property_meaning;
 mod proptest_parsers;
 mod rockets;
+mod sensors;
 mod sweep;
 mod task_rules;
 mod train_cli;

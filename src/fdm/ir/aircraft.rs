@@ -45,6 +45,10 @@ pub struct Aerodynamics {
     pub alpha_limits: Option<[f32; 2]>,
     /// Stall hysteresis limits from `<hysteresis_limits>` (rad).
     pub hysteresis: Option<[f32; 2]>,
+    /// The aerodynamic reference point's shift aft along the structural x axis, in mean
+    /// chords (`<aero_ref_pt_shift_x>`; a constant 0 slot without one): the moment arm's
+    /// body x is the reference point's less shift × `metrics/cbarw-ft`.
+    pub rp_shift: Slot,
 }
 
 /// A point mass of `<mass_balance>`.

@@ -133,6 +133,8 @@ pub struct AeroAst {
     pub axes: Vec<AxisAst>,
     pub alpha_limits: Option<[f64; 2]>,
     pub hysteresis: Option<[f64; 2]>,
+    /// `<aero_ref_pt_shift_x>`: the function of the reference point's shift aft, in chords.
+    pub rp_shift: Option<FunctionAst>,
 }
 
 /// Parses `<metrics>`.
@@ -466,6 +468,10 @@ pub fn parse_aero(c: &mut Ctx, n: roxmltree::Node) -> AeroAst {
                 let mx = xml::child(e, "max").and_then(|m| xml::parse_number(&xml::text(m))).unwrap_or(0.0);
                 a.hysteresis = Some([mn * k, mx * k]);
             }
+            "aero_ref_pt_shift_x" => match xml::child(e, "function") {
+                Some(f) => a.rp_shift = function::parse_function(c, f, None),
+                None => c.err(e, "<aero_ref_pt_shift_x> needs a <function>"),
+            },
             "documentation" | "description" => {}
             other => c.err(e, format!("unsupported element <{other}> in <aerodynamics>")),
         }
