@@ -151,6 +151,11 @@ pub fn set_running(batch: &mut Batch) {
             // follows can light a solid motor when it runs outside a suspended
             // integration; ftma leaves a rocket as it is.)
             EngineKind::Rocket(_) => {}
+            EngineKind::Electric(el) => {
+                if let Some(pr) = e.thruster.propeller.as_ref() {
+                    batch.for_each_lane(|l| crate::fdm::prop_drive::init_running_electric(l, e, el, pr));
+                }
+            }
         }
     }
 }

@@ -4,7 +4,7 @@
 //! properties written back; JSBSim's GetSteadyState (engine and propeller marched in 0.5 s
 //! steps until the thrust holds to 1e-4 lbf for 120 steps, at most 6,000) and InitRunning.
 
-use crate::fdm::ir::{Engine, Piston, Propeller, Turboprop};
+use crate::fdm::ir::{Electric, Engine, Piston, Propeller, Turboprop};
 use crate::fdm::lane::Lane;
 use crate::fdm::mass::structural_to_body;
 use crate::fdm::piston::{piston, PistonInputs, PistonState, HP_TO_FTLBS, INHG_TO_PA, PSF_TO_PA};
@@ -31,13 +31,18 @@ struct Drive {
     air: PropInputs,
 }
 
-/// What turns the propeller: a piston engine, a turboprop, or a turbine's output (JSBSim
-/// hands a turbine's thrust value to its thruster, which a propeller reads as ft·lbf/s).
+/// Watts per horsepower, JSBSim's `hptowatts`.
+pub const WATTS_PER_HP: f64 = 745.7;
+
+/// What turns the propeller: a piston engine, a turboprop, a turbine's output (JSBSim
+/// hands a turbine's thrust value to its thruster, which a propeller reads as ft·lbf/s) or
+/// an electric motor.
 #[derive(Clone, Copy)]
 pub enum Power<'a> {
     Piston(&'a Piston),
     Turboprop(&'a Turboprop),
     Turbine(f64),
+    Electric(&'a Electric),
 }
 
 fn read_turboprop(l: &Lane, e: &Engine, t: &Turboprop, pr: &Propeller) -> (TurbopropState, TurbopropInputs) {
@@ -91,7 +96,7 @@ fn read(l: &Lane, e: &Engine, power: Power, pr: &Propeller) -> Drive {
             l.g(p.s.boost_speed) as f64,
             l.g(p.s.v_dot_air) as f64,
         ),
-        Power::Turboprop(_) | Power::Turbine(_) => (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        Power::Turboprop(_) | Power::Turbine(_) | Power::Electric(_) => (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
     };
     let turboprop = match power {
         Power::Turboprop(t) => Some(read_turboprop(l, e, t, pr)),
@@ -165,6 +170,11 @@ fn step(d: &mut Drive, power: Power, pr: &Propeller, dt: f64) -> (f64, f64, Prop
             (hp, 0.0, shaft)
         }
         Power::Turbine(v) => (0.0, 0.0, v),
+        // FGElectric: the rated power times the throttle position (hp = W / 745.7).
+        Power::Electric(el) => {
+            let hp = el.power_watts * d.inputs.throttle / WATTS_PER_HP;
+            (hp, 0.0, hp * HP_TO_FTLBS)
+        }
     };
     let prop = propeller(&pr.p, &mut d.prop, &d.air, shaft, dt);
     if let Some((_, i)) = d.turboprop.as_mut() {
@@ -209,6 +219,7 @@ fn write_outputs(l: &mut Lane, e: &Engine, power: Power, pr: &Propeller, hp: f64
             l.s(p.s.map_inhg, (map_pa / INHG_TO_PA) as f32);
         }
         Power::Turboprop(t) => l.s(t.s.power_hp, hp as f32),
+        Power::Electric(el) => l.s(el.power_hp, hp as f32),
         Power::Turbine(_) => {}
     }
     l.s(e.slots.thrust, out.thrust as f32);
@@ -280,4 +291,10 @@ pub fn init_running_turboprop(l: &mut Lane, e: &Engine, t: &Turboprop, pr: &Prop
     turboprop(&t.p, &mut st, &TurbopropInputs { throttle: 1.0, ..i }, 0.0);
     write_turboprop(l, e, t, &st);
     march_to_steady_state(l, e, Power::Turboprop(t), pr, Some((1.0, 0.0)));
+}
+
+/// JSBSim's InitRunning for an electric motor: nothing of its own, then the propulsion
+/// model's steady state at full throttle (the model's input only).
+pub fn init_running_electric(l: &mut Lane, e: &Engine, el: &Electric, pr: &Propeller) {
+    march_to_steady_state(l, e, Power::Electric(el), pr, Some((1.0, 0.0)));
 }

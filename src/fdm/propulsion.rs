@@ -6,6 +6,7 @@
 use crate::fdm::ir::{Engine, EngineKind, Model, Propeller};
 use crate::fdm::lane::Lane;
 use crate::fdm::mass::structural_to_body;
+use crate::fdm::piston::HP_TO_FTLBS;
 use crate::fdm::prop_drive;
 use crate::fdm::props::b;
 use crate::fdm::rocket;
@@ -40,6 +41,15 @@ pub fn propulsion(l: &mut Lane, m: &Model, dt: f32, trim: bool, steady: bool) {
             }
             (EngineKind::Piston(p), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Piston(p), prop, steady, dt, cg),
             (EngineKind::Turboprop(t), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Turboprop(t), prop, steady, dt, cg),
+            (EngineKind::Electric(el), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Electric(el), prop, steady, dt, cg),
+            // FGElectric through a direct thruster: the shaft power's ft·lbf/s become lbf.
+            (EngineKind::Electric(el), None) => {
+                let hp = el.power_watts * l.g(e.slots.throttle_pos) as f64 / prop_drive::WATTS_PER_HP;
+                l.s(el.power_hp, hp as f32);
+                let thrust = (hp * HP_TO_FTLBS) as f32;
+                l.s(e.slots.thrust, thrust * l.g(e.slots.reverser_angle).cos());
+                direct(l, e, thrust, cg)
+            }
             (EngineKind::Piston(_) | EngineKind::Turboprop(_), None) => {
                 unreachable!("the loader gives a piston or turboprop engine a propeller")
             }

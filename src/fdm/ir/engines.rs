@@ -288,3 +288,12 @@ mod tests {
         assert_eq!(t.value(1.0, 20.0), 4.0);
     }
 }
+
+/// An `<electric_engine>` (JSBSim FGElectric): shaft power = rated power × throttle, no fuel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Electric {
+    /// Rated power (W; `<power>`, default 745.7 W = 1 hp).
+    pub power_watts: f64,
+    /// propulsion/engine[i]/power-hp.
+    pub power_hp: Slot,
+}

@@ -195,6 +195,9 @@ impl Model {
             if let EngineKind::Rocket(r) = &e.kind {
                 v.extend(r.s.all());
             }
+            if let EngineKind::Electric(el) = &e.kind {
+                v.push(el.power_hp);
+            }
             if let Some(p) = &e.thruster.propeller {
                 let s = &p.s;
                 v.extend([

@@ -75,6 +75,7 @@ pub enum EngineFileAst {
     Piston(super::engine_files::PistonAst),
     Turboprop(super::engine_files::TurbopropAst),
     Rocket(super::rocket_file::RocketAst),
+    Electric(super::rocket_file::ElectricAst),
 }
 
 impl EngineFileAst {
@@ -85,6 +86,7 @@ impl EngineFileAst {
             EngineFileAst::Piston(p) => &p.name,
             EngineFileAst::Turboprop(t) => &t.name,
             EngineFileAst::Rocket(r) => &r.name,
+            EngineFileAst::Electric(e) => &e.name,
         }
     }
 
@@ -95,6 +97,7 @@ impl EngineFileAst {
             EngineFileAst::Piston(p) => &p.functions,
             EngineFileAst::Turboprop(t) => &t.functions,
             EngineFileAst::Rocket(r) => &r.functions,
+            EngineFileAst::Electric(e) => &e.functions,
         }
     }
 }

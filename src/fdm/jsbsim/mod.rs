@@ -117,8 +117,17 @@ pub fn read_parts(file: &Path, root: Option<&Path>, issues: &mut Vec<LoadIssue>)
     }
     let find = |tag: &str| xml::elements(top).filter(move |e| e.tag_name().name() == tag).collect::<Vec<_>>();
     // JSBSim reads the sections in this fixed order, whatever their order in the file.
+    // A section may live in its own file (`<metrics file="Metrics.xml"/>`), as FGFDMExec
+    // reads it: the file's root element stands for the section.
     for e in find("metrics") {
-        parts.metrics = Some(aircraft::parse_metrics(&mut c, e));
+        match e.attribute("file") {
+            Some(f) => {
+                if let Some(path) = confine.check(&mut c, e, f, section_file(&dir, f)) {
+                    with_file(&path, &mut parts, c.issues, |c, n, p| p.metrics = Some(aircraft::parse_metrics(c, n)));
+                }
+            }
+            None => parts.metrics = Some(aircraft::parse_metrics(&mut c, e)),
+        }
     }
     if parts.metrics.is_none() {
         c.err(top, "no <metrics> section");
@@ -133,19 +142,43 @@ pub fn read_parts(file: &Path, root: Option<&Path>, issues: &mut Vec<LoadIssue>)
         }
     }
     for e in find("ground_reactions") {
-        parts.contacts = aircraft::parse_contacts(e);
+        match e.attribute("file") {
+            Some(f) => {
+                if let Some(path) = confine.check(&mut c, e, f, section_file(&dir, f)) {
+                    with_file(&path, &mut parts, c.issues, |_, n, p| p.contacts = aircraft::parse_contacts(n));
+                }
+            }
+            None => parts.contacts = aircraft::parse_contacts(e),
+        }
         parts.notes.push(format!(
             "ground_reactions: {} contact(s) read and not simulated (flight is airborne only; reaching the ground is a crash)",
             parts.contacts.len()
         ));
     }
     for e in find("external_reactions") {
-        let (ext, decl) = external::parse_external(&mut c, e);
-        parts.external = ext;
-        parts.declared.extend(decl);
+        let read = |c: &mut Ctx, n: roxmltree::Node, p: &mut Parts| {
+            let (ext, decl) = external::parse_external(c, n);
+            p.external = ext;
+            p.declared.extend(decl);
+        };
+        match e.attribute("file") {
+            Some(f) => {
+                if let Some(path) = confine.check(&mut c, e, f, section_file(&dir, f)) {
+                    with_file(&path, &mut parts, c.issues, read);
+                }
+            }
+            None => read(&mut c, e, &mut parts),
+        }
     }
     for e in find("propulsion") {
-        read_propulsion(&mut c, e, &dir, root, &confine, &mut parts);
+        match e.attribute("file") {
+            Some(f) => {
+                if let Some(path) = confine.check(&mut c, e, f, section_file(&dir, f)) {
+                    with_file(&path, &mut parts, c.issues, |c, n, p| read_propulsion(c, n, &dir, root, &confine, p));
+                }
+            }
+            None => read_propulsion(&mut c, e, &dir, root, &confine, &mut parts),
+        }
     }
     for tag in ["system", "autopilot", "flight_control"] {
         for e in find(tag) {
@@ -192,6 +225,11 @@ fn with_file(path: &Path, parts: &mut Parts, issues: &mut Vec<LoadIssue>, f: imp
 
 /// Finds `name`.xml in the first directory that has it (a file or anything else there, which
 /// [`Confine::check`] and [`XmlFile::read`] then judge).
+/// A section's `file` in the aircraft's directory (`.xml` added when absent).
+fn section_file(dir: &Path, name: &str) -> PathBuf {
+    dir.join(if name.ends_with(".xml") { name.to_string() } else { format!("{name}.xml") })
+}
+
 fn find_file(name: &str, dirs: &[PathBuf]) -> Option<PathBuf> {
     let file = if name.ends_with(".xml") { name.to_string() } else { format!("{name}.xml") };
     dirs.iter().map(|d| d.join(&file)).find(|p| p.exists())
@@ -342,7 +380,13 @@ fn read_engine(c: &mut Ctx, e: roxmltree::Node, dirs: &[PathBuf], confine: &Conf
         "piston_engine" => file = Some(aircraft::EngineFileAst::Piston(engine_files::parse_piston(c, n, index))),
         "turboprop_engine" => file = Some(aircraft::EngineFileAst::Turboprop(engine_files::parse_turboprop(c, n, index))),
         "rocket_engine" => file = Some(aircraft::EngineFileAst::Rocket(rocket_file::parse_rocket(c, n, index))),
-        other => c.err(n, format!("unsupported engine type <{other}> (turbine_engine, piston_engine, turboprop_engine or rocket_engine)")),
+        "electric_engine" => file = Some(aircraft::EngineFileAst::Electric(rocket_file::parse_electric(c, n, index))),
+        other => c.err(
+            n,
+            format!(
+                "unsupported engine type <{other}> (turbine_engine, piston_engine, turboprop_engine, rocket_engine or electric_engine)"
+            ),
+        ),
     });
     if let Some(file) = file {
         if matches!(file, aircraft::EngineFileAst::Piston(_) | aircraft::EngineFileAst::Turboprop(_)) && propeller.is_none() {

@@ -1,7 +1,8 @@
-//! The rocket engine (`<rocket_engine>`) and nozzle (`<nozzle>`) files parsed as JSBSim 1.3.3
-//! reads them (FGRocket, FGNozzle): numbers in lbs/s and ft², a solid motor's thrust table
-//! against the propellant burned and its variations. An `<isp>` given as a function is an
-//! issue naming its element (not modelled).
+//! The rocket engine (`<rocket_engine>`), nozzle (`<nozzle>`) and electric engine
+//! (`<electric_engine>`) files parsed as JSBSim 1.3.3 reads them (FGRocket, FGNozzle,
+//! FGElectric): numbers in lbs/s, ft² and W, a solid motor's thrust table against the
+//! propellant burned and its variations. An `<isp>` given as a function is an issue naming
+//! its element (not modelled).
 
 use super::engine_files::{engine_function, number, table_1d, take_number};
 use super::function::FunctionAst;
@@ -88,4 +89,36 @@ pub fn parse_nozzle(c: &mut Ctx, n: roxmltree::Node) -> Option<f64> {
         c.err(n, "Fatal Error: Nozzle exit area must be given in nozzle config file.");
     }
     area
+}
+
+/// An `<electric_engine>` as read: its rated power (W) and functions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ElectricAst {
+    pub name: String,
+    /// `<power>` (W; FGElectric's default 745.7 W when absent).
+    pub power_watts: f64,
+    pub functions: Vec<FunctionAst>,
+    pub loc: Loc,
+}
+
+/// Parses an `<electric_engine>` root for engine number `index`.
+pub fn parse_electric(c: &mut Ctx, n: roxmltree::Node, index: usize) -> ElectricAst {
+    let mut el =
+        ElectricAst { name: n.attribute("name").unwrap_or("").to_string(), power_watts: 745.7, functions: Vec::new(), loc: c.loc(n) };
+    let mut seen = false;
+    for e in xml::elements(n) {
+        match e.tag_name().name() {
+            // JSBSim reads the first <power> (FindElement).
+            "power" if !seen => {
+                seen = true;
+                if let Some(w) = xml::number_in(c, e, "WATTS", "WATTS") {
+                    el.power_watts = w;
+                }
+            }
+            "power" | "documentation" | "description" => {}
+            "function" => el.functions.extend(engine_function(c, e, index)),
+            other => c.err(e, format!("unsupported element <{other}> in <electric_engine>")),
+        }
+    }
+    el
 }

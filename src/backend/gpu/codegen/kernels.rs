@@ -201,6 +201,19 @@ impl Gen<'_> {
                     drives.push_str(&self.rocket(k, e, r));
                     (format!("rocket_{k}(dt, trim)"), format!("consume_propellant_{k}(dt)"))
                 }
+                EngineKind::Electric(el) => {
+                    let hp = el.power_watts / crate::fdm::prop_drive::WATTS_PER_HP;
+                    let _ = writeln!(
+                        drives,
+                        "fn electric_{k}() -> f32 {{\n    let hp = {} * g({}u);\n    put({}u, hp);\n    put({}u, hp * 550.0 * cos(g({}u)));\n    return hp * 550.0;\n}}\n",
+                        lit(hp as f32),
+                        sl.throttle_pos,
+                        el.power_hp,
+                        sl.thrust,
+                        sl.reverser_angle
+                    );
+                    (format!("electric_{k}()"), format!("consume_fuel_{k}(dt)"))
+                }
                 _ => (format!("turbine(ENGINE_{k}, dt, trim)"), format!("consume_fuel_{k}(dt)")),
             };
             let _ = writeln!(

@@ -313,6 +313,16 @@ impl Gen<'_> {
                 );
             }
             EngineKind::Turbine(_) => s.push_str("    let power = turbine_power;\n"),
+            EngineKind::Electric(el) => {
+                let hp_per_throttle = el.power_watts / crate::fdm::prop_drive::WATTS_PER_HP;
+                let _ = writeln!(
+                    s,
+                    "    let hp = {} * g({}u);\n    put({}u, hp);\n    let power = hp * 550.0;",
+                    l(hp_per_throttle),
+                    es.throttle_pos,
+                    el.power_hp
+                );
+            }
             EngineKind::Rocket(_) => unreachable!("the loader refuses a rocket driving a propeller"),
         }
         if !matches!(e.kind, EngineKind::Turboprop(_)) {

@@ -12,8 +12,8 @@ use super::piston_prop::{
 };
 use super::rocket::{define_rocket_slots, rocket_params};
 use crate::fdm::ir::{
-    Engine, EngineKind, EngineSlots, Op, Piston, PistonSlots, Propeller, PropellerSlots, Rocket, RocketSlots, Slot, Tank, TankInertia,
-    Thruster, TurbineParams, Turboprop, TurbopropSlots,
+    Electric, Engine, EngineKind, EngineSlots, Op, Piston, PistonSlots, Propeller, PropellerSlots, Rocket, RocketSlots, Slot, Tank,
+    TankInertia, Thruster, TurbineParams, Turboprop, TurbopropSlots,
 };
 use crate::fdm::props::b;
 
@@ -150,6 +150,9 @@ pub(super) fn lower_engines(bld: &mut Builder, parts: &Parts, engine_slots: &[De
                     s: defined.turboprop.clone().expect("defined with the engine"),
                 })
             }
+            EngineFileAst::Electric(el) => {
+                EngineKind::Electric(Electric { power_watts: el.power_watts, power_hp: bld.define(&engine_prop(i, "power-hp"), 0.0) })
+            }
             EngineFileAst::Rocket(r) => EngineKind::Rocket(Rocket {
                 p: rocket_params(r, e.nozzle_area.unwrap_or(0.0)),
                 s: defined.rocket.clone().expect("defined with the engine"),
@@ -159,14 +162,10 @@ pub(super) fn lower_engines(bld: &mut Builder, parts: &Parts, engine_slots: &[De
             name: e.file.name().to_string(),
             kind,
             thruster: Thruster { location: e.thruster_location, orient: e.thruster_orient, propeller },
-            feeds: e.feeds.clone(),
+            // JSBSim warns of a feed tank that does not exist and leaves it out.
+            feeds: e.feeds.iter().copied().filter(|&f| (f as usize) < tanks.len()).collect(),
             slots: defined.slots.clone(),
         });
-        for &f in &e.feeds {
-            if f as usize >= tanks.len() {
-                bld.issue(&e.loc, format!("engine feeds from tank {f}, but there are {} tanks", tanks.len()));
-            }
-        }
     }
     (engines, std::mem::take(&mut bld.ops))
 }
