@@ -10,6 +10,7 @@ fn run_frame(dt: f32) {
         propagate(dt);
     }
     derived();
+    orbital_elements();
     atmosphere_lane(dt);
     winds(dt);
     throttle_copy();

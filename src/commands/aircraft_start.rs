@@ -82,7 +82,16 @@ pub fn init_props(model: &Model, list: &[String]) -> Result<Vec<(Vec<u32>, f32)>
 
 /// A one-instance batch at the trimmed (or initialised) start, and the trim result.
 pub fn start(a: &AircraftIc, choice: TrimChoice) -> Result<(Batch, Option<TrimResult>), Error> {
-    let model = load_model(a)?;
+    start_recording(a, choice, &[])
+}
+
+/// As [`start`], for a flight that records `record`: a model that does not read the orbital
+/// elements computes them when one is recorded.
+pub fn start_recording(a: &AircraftIc, choice: TrimChoice, record: &[String]) -> Result<(Batch, Option<TrimResult>), Error> {
+    let mut model = load_model(a)?;
+    if !model.orbital && record.iter().any(|n| n.trim_start_matches('/').starts_with("orbital/")) {
+        Arc::make_mut(&mut model).orbital = true;
+    }
     let ic = initial_condition(a)?;
     let init_props = init_props(&model, &a.init_prop)?;
     let trim = match choice {

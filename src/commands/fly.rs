@@ -57,10 +57,10 @@ fn prepare(args: &FlyArgs) -> Result<Prepared, Error> {
     if args.every == 0 || args.every > MAX_EVERY {
         return Err(Error::Usage(format!("--every {} must be within 1..={MAX_EVERY} frames", args.every)));
     }
-    let (batch, _) = super::aircraft_start::start(&args.ic, args.trim)?;
-    let model = batch.model.clone();
     let names: Vec<String> =
         if args.record.is_empty() { DEFAULT_RECORD.iter().map(|s| s.to_string()).collect() } else { args.record.clone() };
+    let (batch, _) = super::aircraft_start::start_recording(&args.ic, args.trim, &names)?;
+    let model = batch.model.clone();
     let slots = names
         .iter()
         .map(|n| model.slot(n).ok_or_else(|| Error::UnknownProperty(format!("{n} (in --record)"))))

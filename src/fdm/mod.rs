@@ -18,6 +18,7 @@ pub mod jsbsim;
 pub mod lane;
 pub mod magnetic;
 pub mod mass;
+pub mod orbit;
 pub mod piston;
 pub mod prop_drive;
 pub mod propeller;

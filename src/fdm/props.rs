@@ -131,6 +131,17 @@ builtins! {
     ECI_VY = "velocities/eci-y-fps", 0.0, Computed;
     ECI_VZ = "velocities/eci-z-fps", 0.0, Computed;
     ECI_VMAG = "velocities/eci-velocity-mag-fps", 0.0, Computed;
+    // FGPropagate's orbital elements of the inertial state (src/fdm/orbit.rs), computed only
+    // for a model that reads one of them (Model::orbital)
+    ORB_H = "orbital/specific-angular-momentum-ft2_sec", 0.0, Computed;
+    ORB_INCLINATION = "orbital/inclination-deg", 0.0, Computed;
+    ORB_RAAN = "orbital/right-ascension-deg", 0.0, Computed;
+    ORB_ECCENTRICITY = "orbital/eccentricity", 0.0, Computed;
+    ORB_PERIGEE_ARG = "orbital/argument-of-perigee-deg", 0.0, Computed;
+    ORB_TRUE_ANOMALY = "orbital/true-anomaly-deg", 0.0, Computed;
+    ORB_APOAPSIS = "orbital/apoapsis-radius-ft", 0.0, Computed;
+    ORB_PERIAPSIS = "orbital/periapsis-radius-ft", 0.0, Computed;
+    ORB_PERIOD = "orbital/period-sec", 0.0, Computed;
     VT = "velocities/vt-fps", 0.0, Computed;
     VTRUE_FPS = "velocities/vtrue-fps", 0.0, Computed;
     VTRUE_KTS = "velocities/vtrue-kts", 0.0, Computed;

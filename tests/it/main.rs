@@ -22,6 +22,7 @@ mod hostile_sweep;
 mod installed;
 mod jsbsim_match;
 mod layers;
+mod orbital;
 mod plot;
 mod pqn;
 mod property_meaning;

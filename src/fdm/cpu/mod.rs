@@ -224,6 +224,9 @@ pub fn run_frame(m: &Model, x: &mut [f32], w: usize, mode: Mode, seed: u32) {
     }
     for_lanes(x, w, |l| {
         eom::derived(l);
+        if m.orbital {
+            crate::fdm::orbit::orbital(l);
+        }
         let a = atmosphere::atmosphere(l.g(b::H_SL_FT), l.g(b::DELTA_T));
         l.s(b::T_R, a.t);
         l.s(b::P_PSF, a.p);

@@ -87,6 +87,8 @@ pub struct Model {
     pub external: Vec<ExternalForce>,
     /// Sections read but not simulated (e.g. ground reactions), for the user.
     pub notes: Vec<String>,
+    /// The model reads an `orbital/*` property, so the frame computes the orbital elements.
+    pub orbital: bool,
 }
 
 impl Model {

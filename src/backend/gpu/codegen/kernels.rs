@@ -232,6 +232,64 @@ impl Gen<'_> {
         self.out.push_str(&s);
     }
 
+    /// `fn orbital_elements()`: FGPropagate's orbital elements (twin of src/fdm/orbit.rs, in
+    /// f32), empty unless the model reads one.
+    pub(super) fn orbital(&mut self) {
+        if !self.m.orbital {
+            self.out.push_str("fn orbital_elements() {}\n\n");
+            return;
+        }
+        self.out.push_str(
+            "fn orbital_elements() {
+    let lat = g(B_LAT0) + g(B_DLAT);
+    let lo = eci_longitude(g(B_LON0) + g(B_DLON), g(B_SIM_TIME));
+    let r = eci_position(sin(lat), cos(lat), lo, g(B_H_SL_FT));
+    let v = g3(B_ECI_VX, B_ECI_VY, B_ECI_VZ);
+    let hv = crossv(r, v);
+    let h = length(hv);
+    let inc = acos(hv.z / h) * 57.29578;
+    var raan = 0.0;
+    var perigee = 0.0;
+    var node = vec3<f32>(1.0, 0.0, 0.0);
+    if abs(inc) > 1e-8 {
+        let n = vec3<f32>(-hv.y, hv.x, 0.0);
+        raan = atan2_(n.y, n.x) * 57.29578;
+        node = normalize(n);
+    }
+    let rn = normalize(r);
+    let vr = dot(rn, v);
+    var e = crossv(v, hv) / EARTH_GM - rn;
+    let ecc = length(e);
+    if ecc > 1e-8 {
+        e = e / ecc;
+        if abs(inc) > 1e-8 {
+            perigee = acos(clamp(dot(node, e), -1.0, 1.0)) * 57.29578;
+            if e.z < 0.0 { perigee = 360.0 - perigee; }
+        }
+    } else {
+        e = vec3<f32>(1.0, 0.0, 0.0);
+    }
+    var anomaly = acos(clamp(dot(e, rn), -1.0, 1.0)) * 57.29578;
+    if vr < 0.0 { anomaly = 360.0 - anomaly; }
+    let apo = h * h / (EARTH_GM * (1.0 - ecc));
+    let peri = h * h / (EARTH_GM * (1.0 + ecc));
+    var period = 0.0;
+    if ecc < 1.0 { period = 6.2831855 * pow(0.5 * (apo + peri), 1.5) / sqrt(EARTH_GM); }
+    put(B_ORB_H, h);
+    put(B_ORB_INCLINATION, inc);
+    put(B_ORB_RAAN, raan);
+    put(B_ORB_ECCENTRICITY, ecc);
+    put(B_ORB_PERIGEE_ARG, perigee);
+    put(B_ORB_TRUE_ANOMALY, anomaly);
+    put(B_ORB_APOAPSIS, apo);
+    put(B_ORB_PERIAPSIS, peri);
+    put(B_ORB_PERIOD, period);
+}
+
+",
+        );
+    }
+
     pub(super) fn external(&mut self) {
         let m = self.m;
         let mut s = String::from("fn external_forces() {\n    var f = vec3<f32>(0.0);\n    var mo = vec3<f32>(0.0);\n");

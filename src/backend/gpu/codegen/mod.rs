@@ -175,6 +175,7 @@ pub fn generate(model: &Model, task: &TaskSpec, o: &KernelOptions) -> Result<Gen
     gen.engines();
     gen.mass_balance();
     gen.external();
+    gen.orbital();
     gen.ops_fn("fcs_ops", &model.fcs)?;
     gen.ops_fn("propulsion_ops", &model.propulsion_fns)?;
     gen.ops_fn("aero_ops", &model.aero_fns)?;

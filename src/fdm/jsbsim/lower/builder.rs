@@ -50,6 +50,8 @@ pub(super) struct Builder {
     pub(super) host: HashSet<String>,
     /// The host properties a read defined, in the order first read.
     pub(super) host_defined: Vec<String>,
+    /// A read resolved to an orbital element (`orbital/*`).
+    pub(super) reads_orbital: bool,
 }
 
 impl Builder {
@@ -72,6 +74,7 @@ impl Builder {
             random_streams: 0,
             host: HashSet::new(),
             host_defined: Vec::new(),
+            reads_orbital: false,
         };
         for (i, name) in props::NAMES.iter().enumerate() {
             s.slots.push(SlotInfo { name: name.to_string(), init: props::DEFAULTS[i], public: true, constant: false });
@@ -151,6 +154,7 @@ impl Builder {
             return Val::S(self.eval_function(name, phase));
         }
         if let Some(&s) = self.by_name.get(name) {
+            self.reads_orbital |= crate::fdm::orbit::SLOTS.contains(&s);
             return Val::S(s);
         }
         if self.host.contains(name) {

@@ -79,6 +79,7 @@ pub fn lower(parts: Parts, issues: &mut Vec<LoadIssue>) -> Model {
         tanks,
         external,
         notes,
+        orbital: bld.reads_orbital,
     }
 }
 
