@@ -488,11 +488,15 @@ class Controls:
         return cls([], [], [], [])
 
     def apply(self, fdm, t_prev: float) -> None:
-        """Apply before the frame that starts at sim time t_prev."""
+        """Apply before the frame that starts at sim time t_prev: a row's values are set once,
+        before the first frame at or after its t (as ftma sets them, and as a JSBSim script's
+        event sets a property), so a property the model itself changes afterwards (a cosine
+        gust's `start`, which falls back to 0 when the gust ends) keeps the model's value."""
         n = len(self.times)
+        before = self.idx
         while self.idx + 1 < n and self.times[self.idx + 1] <= t_prev + TIME_EPS:
             self.idx += 1
-        if self.idx < 0:
+        if self.idx < 0 or self.idx == before:
             return
         row = self.rows[self.idx]
         for props, v in zip(self.targets, row):
@@ -1000,8 +1004,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="one JSON object instead of key value lines")
     p.set_defaults(func=cmd_trim)
 
-    ctl_help = ("controls CSV: header 't,<property>,...'; a row's values hold from its t on "
-                "(applied before each frame whose start time >= t); nothing is applied before "
+    ctl_help = ("controls CSV: header 't,<property>,...'; a row's values are set once, before "
+                "the first frame whose start time >= t, and hold until the next row (unless the "
+                "model changes them); nothing is applied before "
                 "the first row's t, and properties without a column keep their trimmed values. "
                 "A bare name is index 0, as in JSBSim (fcs/throttle-cmd-norm is engine 0's "
                 "throttle); 'fcs/throttle-cmd-norm[*]' sets every engine's.")

@@ -25,7 +25,7 @@ fn auxiliary() {
     // Air-relative velocities and rates: the body velocity less the total wind (steady, gust
     // and turbulence, NED) in body axes; the rates less the turbulence's.
     let steady = g3(B_WIND_N, B_WIND_E, B_WIND_D);
-    let wind = steady + g3(B_GUST_N, B_GUST_E, B_GUST_D) + g3(B_TURB_N, B_TURB_E, B_TURB_D);
+    let wind = steady + g3(B_GUST_N, B_GUST_E, B_GUST_D) + g3(B_COSGUST_N, B_COSGUST_E, B_COSGUST_D) + g3(B_TURB_N, B_TURB_E, B_TURB_D);
     put(B_TOTAL_WIND_N, wind.x);
     put(B_TOTAL_WIND_E, wind.y);
     put(B_TOTAL_WIND_D, wind.z);

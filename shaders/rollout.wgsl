@@ -13,6 +13,7 @@ fn run_frame(dt: f32) {
     orbital_elements();
     atmosphere_lane(dt);
     winds(dt);
+    cosine_gust(dt);
     throttle_copy();
     fcs_ops();
     mass_balance();

@@ -115,3 +115,64 @@ fn winds(dt: f32) {
     put(B_Q_TURB, rot.y);
     put(B_R_TURB, rot.z);
 }
+
+// FGWinds' 1 - cosine gust, twin of src/fdm/cosine_gust.rs.
+fn cosine_gust_profile(t1: f32, t2: f32, t3: f32, t: f32) -> f32 {
+    if t >= 0.0 && t <= t1 {
+        return (1.0 - cos(3.14159265 * t / t1)) / 2.0;
+    }
+    if t > t1 && t <= t1 + t2 {
+        return 1.0;
+    }
+    if t > t1 + t2 && t <= t1 + t2 + t3 {
+        return (1.0 - cos(3.14159265 * (1.0 - (t - (t1 + t2)) / t3))) / 2.0;
+    }
+    return 0.0;
+}
+
+fn cosine_gust(dt: f32) {
+    if dt == 0.0 || g(B_COSGUST_START) == 0.0 {
+        return;
+    }
+    let t1 = g(B_COSGUST_STARTUP);
+    let t2 = g(B_COSGUST_STEADY);
+    let t3 = g(B_COSGUST_END);
+    let elapsed = g(B_COSGUST_ELAPSED);
+    let factor = cosine_gust_profile(t1, t2, t3, elapsed);
+    var dir = g3(B_COSGUST_DIR_N, B_COSGUST_DIR_E, B_COSGUST_DIR_D);
+    if length(dir) == 0.0 {
+        var v = g3(B_COSGUST_X, B_COSGUST_Y, B_COSGUST_Z);
+        if length(v) > 0.0 {
+            v = v / length(v);
+        }
+        let frame = i32(g(B_COSGUST_FRAME));
+        dir = vec3<f32>(0.0);
+        if frame == 1 {
+            dir = mul_t(frame_dcm, v);
+        } else if frame == 2 {
+            dir = mul_t(frame_dcm, wind_to_body(alpha_beta(g(B_ALPHA_RAD), g(B_BETA_RAD)), v));
+        } else if frame == 3 {
+            dir = v;
+        }
+        put(B_COSGUST_DIR_N, dir.x);
+        put(B_COSGUST_DIR_E, dir.y);
+        put(B_COSGUST_DIR_D, dir.z);
+    }
+    let gust = factor * dir * g(B_COSGUST_MAG);
+    let e2 = elapsed + dt;
+    if e2 > t1 + t2 + t3 {
+        put(B_COSGUST_START, 0.0);
+        put(B_COSGUST_ELAPSED, 0.0);
+        put(B_COSGUST_DIR_N, 0.0);
+        put(B_COSGUST_DIR_E, 0.0);
+        put(B_COSGUST_DIR_D, 0.0);
+        put(B_COSGUST_N, 0.0);
+        put(B_COSGUST_E, 0.0);
+        put(B_COSGUST_D, 0.0);
+    } else {
+        put(B_COSGUST_ELAPSED, e2);
+        put(B_COSGUST_N, gust.x);
+        put(B_COSGUST_E, gust.y);
+        put(B_COSGUST_D, gust.z);
+    }
+}

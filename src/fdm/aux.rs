@@ -46,7 +46,10 @@ pub fn auxiliary(l: &mut Lane, m: &Metrics) {
     // Air-relative velocities and rates: the body velocity less the total wind (steady, gust
     // and turbulence, NED) in body axes; the rates less the turbulence's.
     let steady = l.v3([b::WIND_N, b::WIND_E, b::WIND_D]);
-    let wind = steady + l.v3([b::GUST_N, b::GUST_E, b::GUST_D]) + l.v3([b::TURB_N, b::TURB_E, b::TURB_D]);
+    let wind = steady
+        + l.v3([b::GUST_N, b::GUST_E, b::GUST_D])
+        + l.v3([b::COSGUST_N, b::COSGUST_E, b::COSGUST_D])
+        + l.v3([b::TURB_N, b::TURB_E, b::TURB_D]);
     l.set_v3([b::TOTAL_WIND_N, b::TOTAL_WIND_E, b::TOTAL_WIND_D], wind);
     l.s(b::WIND_MAG, steady.length());
     // JSBSim updates the azimuth only while the north component is not zero.

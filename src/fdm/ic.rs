@@ -153,8 +153,14 @@ pub fn set_running(batch: &mut Batch) {
             EngineKind::Rocket(_) => {}
             EngineKind::Electric(el) => {
                 if let Some(pr) = e.thruster.propeller.as_ref() {
-                    batch.for_each_lane(|l| crate::fdm::prop_drive::init_running_electric(l, e, el, pr));
+                    batch.for_each_lane(|l| {
+                        crate::fdm::prop_drive::init_running_electric(l, e, crate::fdm::prop_drive::Power::Electric(el), pr)
+                    });
                 }
+            }
+            EngineKind::Bldc(m) => {
+                let pr = e.thruster.propeller.as_ref().expect("the loader gives a brushless DC motor a propeller");
+                batch.for_each_lane(|l| crate::fdm::prop_drive::init_running_electric(l, e, crate::fdm::prop_drive::Power::Bldc(m), pr));
             }
         }
     }

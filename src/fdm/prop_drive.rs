@@ -4,7 +4,7 @@
 //! properties written back; JSBSim's GetSteadyState (engine and propeller marched in 0.5 s
 //! steps until the thrust holds to 1e-4 lbf for 120 steps, at most 6,000) and InitRunning.
 
-use crate::fdm::ir::{Electric, Engine, Piston, Propeller, Turboprop};
+use crate::fdm::ir::{Bldc, Electric, Engine, Piston, Propeller, Turboprop};
 use crate::fdm::lane::Lane;
 use crate::fdm::mass::structural_to_body;
 use crate::fdm::piston::{piston, PistonInputs, PistonState, HP_TO_FTLBS, INHG_TO_PA, PSF_TO_PA};
@@ -43,6 +43,7 @@ pub enum Power<'a> {
     Turboprop(&'a Turboprop),
     Turbine(f64),
     Electric(&'a Electric),
+    Bldc(&'a Bldc),
 }
 
 fn read_turboprop(l: &Lane, e: &Engine, t: &Turboprop, pr: &Propeller) -> (TurbopropState, TurbopropInputs) {
@@ -96,7 +97,7 @@ fn read(l: &Lane, e: &Engine, power: Power, pr: &Propeller) -> Drive {
             l.g(p.s.boost_speed) as f64,
             l.g(p.s.v_dot_air) as f64,
         ),
-        Power::Turboprop(_) | Power::Turbine(_) | Power::Electric(_) => (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        Power::Turboprop(_) | Power::Turbine(_) | Power::Electric(_) | Power::Bldc(_) => (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
     };
     let turboprop = match power {
         Power::Turboprop(t) => Some(read_turboprop(l, e, t, pr)),
@@ -175,6 +176,12 @@ fn step(d: &mut Drive, power: Power, pr: &Propeller, dt: f64) -> (f64, f64, Prop
             let hp = el.power_watts * d.inputs.throttle / WATTS_PER_HP;
             (hp, 0.0, hp * HP_TO_FTLBS)
         }
+        // FGBrushLessDCMotor: the propeller's rpm sets the back EMF, the current and the
+        // torque; the "manifold pressure" slot carries the current (A) out.
+        Power::Bldc(m) => {
+            let (power, current, hp) = m.shaft_power(d.prop.rpm, d.inputs.throttle);
+            (hp, current, power)
+        }
     };
     let prop = propeller(&pr.p, &mut d.prop, &d.air, shaft, dt);
     if let Some((_, i)) = d.turboprop.as_mut() {
@@ -220,6 +227,10 @@ fn write_outputs(l: &mut Lane, e: &Engine, power: Power, pr: &Propeller, hp: f64
         }
         Power::Turboprop(t) => l.s(t.s.power_hp, hp as f32),
         Power::Electric(el) => l.s(el.power_hp, hp as f32),
+        Power::Bldc(m) => {
+            l.s(m.power_hp, hp as f32);
+            l.s(m.current, map_pa as f32);
+        }
         Power::Turbine(_) => {}
     }
     l.s(e.slots.thrust, out.thrust as f32);
@@ -293,8 +304,9 @@ pub fn init_running_turboprop(l: &mut Lane, e: &Engine, t: &Turboprop, pr: &Prop
     march_to_steady_state(l, e, Power::Turboprop(t), pr, Some((1.0, 0.0)));
 }
 
-/// JSBSim's InitRunning for an electric motor: nothing of its own, then the propulsion
-/// model's steady state at full throttle (the model's input only).
-pub fn init_running_electric(l: &mut Lane, e: &Engine, el: &Electric, pr: &Propeller) {
-    march_to_steady_state(l, e, Power::Electric(el), pr, Some((1.0, 0.0)));
+/// JSBSim's InitRunning for an electric motor (FGElectric or a brushless DC motor): nothing
+/// of its own, then the propulsion model's steady state at full throttle (the model's input
+/// only).
+pub fn init_running_electric(l: &mut Lane, e: &Engine, power: Power, pr: &Propeller) {
+    march_to_steady_state(l, e, power, pr, Some((1.0, 0.0)));
 }

@@ -198,6 +198,25 @@ builtins! {
     XI_P = "ftma/winds/xi-p-rad_sec", 0.0, Computed;
     XI_Q = "ftma/winds/xi-q-rad_sec", 0.0, Computed;
     XI_R = "ftma/winds/xi-r-rad_sec", 0.0, Computed;
+    // FGWinds' 1 - cosine gust (src/fdm/cosine_gust.rs): its profile (s), magnitude (ft/s),
+    // frame (1 body, 2 wind, 3 local NED) and direction, and `start` (the gust runs while it
+    // is non-zero; it falls back to 0 when the gust ends); then its state and NED velocity
+    COSGUST_STARTUP = "atmosphere/cosine-gust/startup-duration-sec", 2.0, Input;
+    COSGUST_STEADY = "atmosphere/cosine-gust/steady-duration-sec", 4.0, Input;
+    COSGUST_END = "atmosphere/cosine-gust/end-duration-sec", 2.0, Input;
+    COSGUST_MAG = "atmosphere/cosine-gust/magnitude-ft_sec", 1.0, Input;
+    COSGUST_FRAME = "atmosphere/cosine-gust/frame", 3.0, Input;
+    COSGUST_X = "atmosphere/cosine-gust/X-velocity-ft_sec", 0.0, Input;
+    COSGUST_Y = "atmosphere/cosine-gust/Y-velocity-ft_sec", 0.0, Input;
+    COSGUST_Z = "atmosphere/cosine-gust/Z-velocity-ft_sec", 0.0, Input;
+    COSGUST_START = "atmosphere/cosine-gust/start", 0.0, Input;
+    COSGUST_ELAPSED = "ftma/winds/cosine-gust-elapsed-sec", 0.0, Computed;
+    COSGUST_DIR_N = "ftma/winds/cosine-gust-dir-north", 0.0, Computed;
+    COSGUST_DIR_E = "ftma/winds/cosine-gust-dir-east", 0.0, Computed;
+    COSGUST_DIR_D = "ftma/winds/cosine-gust-dir-down", 0.0, Computed;
+    COSGUST_N = "ftma/winds/cosine-gust-north-fps", 0.0, Computed;
+    COSGUST_E = "ftma/winds/cosine-gust-east-fps", 0.0, Computed;
+    COSGUST_D = "ftma/winds/cosine-gust-down-fps", 0.0, Computed;
     KIN_VISC = "atmosphere/kinematic-viscosity-ft2_s", 0.0, Computed;
     TAT_R = "propulsion/tat-r", 0.0, Computed;
     TAT_C = "propulsion/tat-c", 0.0, Computed;

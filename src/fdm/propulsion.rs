@@ -42,6 +42,7 @@ pub fn propulsion(l: &mut Lane, m: &Model, dt: f32, trim: bool, steady: bool) {
             (EngineKind::Piston(p), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Piston(p), prop, steady, dt, cg),
             (EngineKind::Turboprop(t), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Turboprop(t), prop, steady, dt, cg),
             (EngineKind::Electric(el), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Electric(el), prop, steady, dt, cg),
+            (EngineKind::Bldc(m), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Bldc(m), prop, steady, dt, cg),
             // FGElectric through a direct thruster: the shaft power's ft·lbf/s become lbf.
             (EngineKind::Electric(el), None) => {
                 let hp = el.power_watts * l.g(e.slots.throttle_pos) as f64 / prop_drive::WATTS_PER_HP;
@@ -50,8 +51,8 @@ pub fn propulsion(l: &mut Lane, m: &Model, dt: f32, trim: bool, steady: bool) {
                 l.s(e.slots.thrust, thrust * l.g(e.slots.reverser_angle).cos());
                 direct(l, e, thrust, cg)
             }
-            (EngineKind::Piston(_) | EngineKind::Turboprop(_), None) => {
-                unreachable!("the loader gives a piston or turboprop engine a propeller")
+            (EngineKind::Piston(_) | EngineKind::Turboprop(_) | EngineKind::Bldc(_), None) => {
+                unreachable!("the loader gives a piston, turboprop or brushless DC engine a propeller")
             }
             (EngineKind::Rocket(_), Some(_)) => unreachable!("the loader refuses a rocket driving a propeller"),
         };

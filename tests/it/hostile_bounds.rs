@@ -125,7 +125,9 @@ fn altitudes_outside_the_standard_atmosphere_are_refused() {
     for args in [
         vec!["trim", "--aircraft", &toy(), "--altitude-ft=-30000"],
         vec!["fly", "--aircraft", &toy(), "--altitude-ft=-30000", "--duration", "1", "--backend", "cpu", "--out", out.to_str().unwrap()],
-        vec!["trim", "--aircraft", &toy(), "--altitude-ft=400000"],
+        // Above the 1976 table the atmosphere extends its last layer, as JSBSim does, up to
+        // 1,000,000 ft (a start in orbit); beyond that the start is refused.
+        vec!["trim", "--aircraft", &toy(), "--altitude-ft=2000000"],
     ] {
         let (c, err) = run(&args);
         assert_eq!(c, 2, "{args:?}: {err}");

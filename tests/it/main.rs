@@ -9,6 +9,7 @@ mod bad_input;
 mod batch_compaction;
 mod bench_cli;
 mod completions;
+mod cosine_gust;
 mod electric;
 mod envelope;
 mod external_reactions;

@@ -244,6 +244,7 @@ pub fn run_frame(m: &Model, x: &mut [f32], w: usize, mode: Mode, seed: u32) {
         l.s(b::KIN_VISC, a.kinematic_viscosity);
         l.s(b::DT, mode.dt);
         crate::fdm::winds::winds(l, mode.dt, seed);
+        crate::fdm::cosine_gust::cosine_gust(l, mode.dt);
     });
     let ctx = ops::OpCtx { dt: mode.fcs_dt, trim: mode.trimming, axes: &m.axes, tables: &m.tables, seed };
     // FGFCS first copies the engine commands to the positions; channels may override.

@@ -2,7 +2,7 @@
 //! balance (point masses), tanks, turbine engines with their thrusters, external forces and
 //! the reference geometry. The kernels of `src/fdm` (and their WGSL twins) read these.
 
-use super::engines::{Electric, Piston, Propeller, Turboprop};
+use super::engines::{Bldc, Electric, Piston, Propeller, Turboprop};
 use super::rocket::Rocket;
 use super::slot::Slot;
 
@@ -191,6 +191,7 @@ pub enum EngineKind {
     Turboprop(Turboprop),
     Rocket(Rocket),
     Electric(Electric),
+    Bldc(Bldc),
 }
 
 /// An engine with its thruster and feed tanks.
@@ -251,7 +252,9 @@ impl Engine {
     pub fn turbine(&self) -> Option<&TurbineParams> {
         match &self.kind {
             EngineKind::Turbine(t) => Some(t),
-            EngineKind::Piston(_) | EngineKind::Turboprop(_) | EngineKind::Rocket(_) | EngineKind::Electric(_) => None,
+            EngineKind::Piston(_) | EngineKind::Turboprop(_) | EngineKind::Rocket(_) | EngineKind::Electric(_) | EngineKind::Bldc(_) => {
+                None
+            }
         }
     }
 }

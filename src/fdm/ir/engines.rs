@@ -297,3 +297,45 @@ pub struct Electric {
     /// propulsion/engine[i]/power-hp.
     pub power_hp: Slot,
 }
+
+/// A `<brushless_dc_motor>` (JSBSim 1.3.3's FGBrushLessDCMotor, Drela's three-constant
+/// motor) driving a propeller: the voltage follows the throttle, the current the back EMF of
+/// the propeller's rpm, the torque the current above the no-load current. Units as JSBSim
+/// (V, rpm/V, Ω, A; power in ft·lbf/s).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bldc {
+    /// Battery voltage at full throttle (V; `<maxvolts>`).
+    pub max_volts: f64,
+    /// Speed constant Kv (rpm/V; `<velocityconstant>`).
+    pub velocity_constant: f64,
+    /// Coil resistance (Ω; `<coilresistance>`).
+    pub coil_resistance: f64,
+    /// Current at no load, which the torque deadband opposes (A; `<noloadcurrent>`).
+    pub no_load_current: f64,
+    /// propulsion/engine[i]/power-hp and current-amperes.
+    pub power_hp: Slot,
+    pub current: Slot,
+}
+
+impl Bldc {
+    /// N·m per ft·lbf as FGBrushLessDCMotor writes it.
+    pub const NM_TO_FTLB: f64 = 1.3558;
+
+    /// The shaft power (ft·lbf/s, JSBSim's `EnginePower`), the current (A) and the power
+    /// JSBSim reports (hp) at propeller `rpm` and `throttle` (0..1).
+    pub fn shaft_power(&self, rpm: f64, throttle: f64) -> (f64, f64, f64) {
+        let kv = self.velocity_constant;
+        let current = (self.max_volts * throttle - rpm / kv) / self.coil_resistance;
+        let per_amp = 60.0 / (2.0 * std::f64::consts::PI * Self::NM_TO_FTLB) / kv;
+        let i0 = self.no_load_current;
+        let torque = if current >= i0 {
+            (current - i0) * per_amp
+        } else if current <= -i0 {
+            (current + i0) * per_amp
+        } else {
+            0.0
+        };
+        let power = 2.0 * std::f64::consts::PI * rpm.max(1e-4) * torque / 60.0;
+        (power, current, power / 745.7 * Self::NM_TO_FTLB)
+    }
+}

@@ -200,6 +200,9 @@ impl Model {
             if let EngineKind::Electric(el) = &e.kind {
                 v.push(el.power_hp);
             }
+            if let EngineKind::Bldc(m) = &e.kind {
+                v.extend([m.power_hp, m.current]);
+            }
             if let Some(p) = &e.thruster.propeller {
                 let s = &p.s;
                 v.extend([

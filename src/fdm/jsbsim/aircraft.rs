@@ -76,6 +76,7 @@ pub enum EngineFileAst {
     Turboprop(super::engine_files::TurbopropAst),
     Rocket(super::rocket_file::RocketAst),
     Electric(super::rocket_file::ElectricAst),
+    Bldc(super::rocket_file::BldcAst),
 }
 
 impl EngineFileAst {
@@ -87,6 +88,7 @@ impl EngineFileAst {
             EngineFileAst::Turboprop(t) => &t.name,
             EngineFileAst::Rocket(r) => &r.name,
             EngineFileAst::Electric(e) => &e.name,
+            EngineFileAst::Bldc(m) => &m.name,
         }
     }
 
@@ -98,6 +100,7 @@ impl EngineFileAst {
             EngineFileAst::Turboprop(t) => &t.functions,
             EngineFileAst::Rocket(r) => &r.functions,
             EngineFileAst::Electric(e) => &e.functions,
+            EngineFileAst::Bldc(m) => &m.functions,
         }
     }
 }

@@ -375,22 +375,27 @@ fn read_engine(c: &mut Ctx, e: roxmltree::Node, dirs: &[PathBuf], confine: &Conf
         }
     }
     let mut file = None;
-    with_file(&path, parts, c.issues, |c, n, _| match n.tag_name().name() {
+    with_file(&path, parts, c.issues, |c, n, _| {
+        match n.tag_name().name() {
         "turbine_engine" => file = Some(aircraft::EngineFileAst::Turbine(Box::new(aircraft::parse_turbine(c, n, index)))),
         "piston_engine" => file = Some(aircraft::EngineFileAst::Piston(engine_files::parse_piston(c, n, index))),
         "turboprop_engine" => file = Some(aircraft::EngineFileAst::Turboprop(engine_files::parse_turboprop(c, n, index))),
         "rocket_engine" => file = Some(aircraft::EngineFileAst::Rocket(rocket_file::parse_rocket(c, n, index))),
         "electric_engine" => file = Some(aircraft::EngineFileAst::Electric(rocket_file::parse_electric(c, n, index))),
+        "brushless_dc_motor" => file = Some(aircraft::EngineFileAst::Bldc(rocket_file::parse_bldc(c, n, index))),
         other => c.err(
             n,
             format!(
-                "unsupported engine type <{other}> (turbine_engine, piston_engine, turboprop_engine, rocket_engine or electric_engine)"
+                "unsupported engine type <{other}> (turbine_engine, piston_engine, turboprop_engine, rocket_engine, electric_engine or brushless_dc_motor)"
             ),
         ),
+    }
     });
     if let Some(file) = file {
-        if matches!(file, aircraft::EngineFileAst::Piston(_) | aircraft::EngineFileAst::Turboprop(_)) && propeller.is_none() {
-            c.err(e, "a piston or turboprop engine needs a propeller thruster (ftma flies no other thruster behind them)");
+        if matches!(file, aircraft::EngineFileAst::Piston(_) | aircraft::EngineFileAst::Turboprop(_) | aircraft::EngineFileAst::Bldc(_))
+            && propeller.is_none()
+        {
+            c.err(e, "a piston, turboprop or brushless DC engine needs a propeller thruster (ftma flies no other thruster behind them)");
             return;
         }
         if nozzle_area.is_some() && !matches!(file, aircraft::EngineFileAst::Rocket(_)) {

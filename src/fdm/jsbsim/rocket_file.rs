@@ -1,6 +1,6 @@
-//! The rocket engine (`<rocket_engine>`), nozzle (`<nozzle>`) and electric engine
-//! (`<electric_engine>`) files parsed as JSBSim 1.3.3 reads them (FGRocket, FGNozzle,
-//! FGElectric): numbers in lbs/s, ft² and W, a solid motor's thrust table against the
+//! The rocket engine (`<rocket_engine>`), nozzle (`<nozzle>`), electric engine
+//! (`<electric_engine>`) and brushless DC motor (`<brushless_dc_motor>`) files parsed as
+//! JSBSim 1.3.3 reads them (FGRocket, FGNozzle, FGElectric, FGBrushLessDCMotor): numbers in lbs/s, ft² and W, a solid motor's thrust table against the
 //! propellant burned and its variations. An `<isp>` given as a function is an issue naming
 //! its element (not modelled).
 
@@ -121,4 +121,43 @@ pub fn parse_electric(c: &mut Ctx, n: roxmltree::Node, index: usize) -> Electric
         }
     }
     el
+}
+
+/// A `<brushless_dc_motor>` as read: its numbers as written (V, rpm/V, Ω, A).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BldcAst {
+    pub name: String,
+    pub numbers: BTreeMap<String, f64>,
+    pub functions: Vec<FunctionAst>,
+    pub loc: Loc,
+}
+
+/// Brushless DC motor numbers (JSBSim reads each as a plain number: its VOLTS, OHMS and
+/// AMPERES are the only units it knows for them).
+pub const BLDC_NUMBERS: &[(&str, Option<&str>)] =
+    &[("maxvolts", None), ("velocityconstant", None), ("coilresistance", None), ("noloadcurrent", None)];
+
+/// Parses a `<brushless_dc_motor>` root for engine number `index`; each of its four numbers
+/// is mandatory, as in JSBSim 1.3.3.
+pub fn parse_bldc(c: &mut Ctx, n: roxmltree::Node, index: usize) -> BldcAst {
+    let mut m =
+        BldcAst { name: n.attribute("name").unwrap_or("").to_string(), numbers: BTreeMap::new(), functions: Vec::new(), loc: c.loc(n) };
+    for e in xml::elements(n) {
+        if take_number(c, e, BLDC_NUMBERS, &mut m.numbers) {
+            continue;
+        }
+        match e.tag_name().name() {
+            "function" => m.functions.extend(engine_function(c, e, index)),
+            "documentation" | "description" => {}
+            other => c.err(e, format!("unsupported element <{other}> in <brushless_dc_motor>")),
+        }
+    }
+    for need in ["maxvolts", "velocityconstant", "coilresistance", "noloadcurrent"] {
+        match m.numbers.get(need) {
+            Some(v) if *v > 0.0 || need == "noloadcurrent" && *v == 0.0 => {}
+            Some(v) => c.err(n, format!("<{need}> {v} must be above 0")),
+            None => c.err(n, format!("<{need}> is a mandatory parameter of a brushless_dc_motor")),
+        }
+    }
+    m
 }

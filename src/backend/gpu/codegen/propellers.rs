@@ -313,6 +313,28 @@ impl Gen<'_> {
                 );
             }
             EngineKind::Turbine(_) => s.push_str("    let power = turbine_power;\n"),
+            EngineKind::Bldc(m) => {
+                let per_amp = 60.0 / (2.0 * std::f64::consts::PI * crate::fdm::ir::Bldc::NM_TO_FTLB) / m.velocity_constant;
+                let _ = writeln!(
+                    s,
+                    "    let bldc_current = ({vmax} * g({thr}u) - rpm0 / {kv}) / {r};
+    var bldc_torque = 0.0;
+    if bldc_current >= {i0} {{ bldc_torque = (bldc_current - {i0}) * {per_amp}; }}
+    if bldc_current <= -{i0} {{ bldc_torque = (bldc_current + {i0}) * {per_amp}; }}
+    let power = 2.0 * PROP_PI * max(rpm0, 1e-4) * bldc_torque / 60.0;
+    put({php}u, power / 745.7 * {nm});
+    put({cur}u, bldc_current);",
+                    vmax = l(m.max_volts),
+                    thr = es.throttle_pos,
+                    kv = l(m.velocity_constant),
+                    r = l(m.coil_resistance),
+                    i0 = l(m.no_load_current),
+                    per_amp = l(per_amp),
+                    nm = l(crate::fdm::ir::Bldc::NM_TO_FTLB),
+                    php = m.power_hp,
+                    cur = m.current,
+                );
+            }
             EngineKind::Electric(el) => {
                 let hp_per_throttle = el.power_watts / crate::fdm::prop_drive::WATTS_PER_HP;
                 let _ = writeln!(

@@ -12,7 +12,7 @@ use super::piston_prop::{
 };
 use super::rocket::{define_rocket_slots, rocket_params};
 use crate::fdm::ir::{
-    Electric, Engine, EngineKind, EngineSlots, Op, Piston, PistonSlots, Propeller, PropellerSlots, Rocket, RocketSlots, Slot, Tank,
+    Bldc, Electric, Engine, EngineKind, EngineSlots, Op, Piston, PistonSlots, Propeller, PropellerSlots, Rocket, RocketSlots, Slot, Tank,
     TankInertia, Thruster, TurbineParams, Turboprop, TurbopropSlots,
 };
 use crate::fdm::props::b;
@@ -152,6 +152,17 @@ pub(super) fn lower_engines(bld: &mut Builder, parts: &Parts, engine_slots: &[De
             }
             EngineFileAst::Electric(el) => {
                 EngineKind::Electric(Electric { power_watts: el.power_watts, power_hp: bld.define(&engine_prop(i, "power-hp"), 0.0) })
+            }
+            EngineFileAst::Bldc(m) => {
+                let n = |k: &str, d: f64| m.numbers.get(k).copied().unwrap_or(d);
+                EngineKind::Bldc(Bldc {
+                    max_volts: n("maxvolts", 1.0),
+                    velocity_constant: n("velocityconstant", 1.0),
+                    coil_resistance: n("coilresistance", 1.0),
+                    no_load_current: n("noloadcurrent", 0.0),
+                    power_hp: bld.define(&engine_prop(i, "power-hp"), 0.0),
+                    current: bld.define(&engine_prop(i, "current-amperes"), 0.0),
+                })
             }
             EngineFileAst::Rocket(r) => EngineKind::Rocket(Rocket {
                 p: rocket_params(r, e.nozzle_area.unwrap_or(0.0)),
