@@ -383,6 +383,12 @@ UNTRIMMED = {
     "x24b": ({"altitude_ft": 45000.0, "mach": 0.62, "heading_deg": 270.0, "throttle": 0.8},
              "reset00.xml's 45,000 ft and 600 ft/s (Mach 0.62), heading 270°, tanks as the file "
              "fills them, the rocket at 0.8 throttle"),
+    # Not a rocket: a quadcopter whose four brushless motors JSBSim's full trim (one throttle,
+    # pitch trim, aileron, rudder) cannot balance.
+    "F450": ({"altitude_ft": 1000.0, "vc_kts": 20.0, "throttle": 0.6},
+             "the quadcopter (four brushless DC motors; JSBSim's full trim cannot balance them) "
+             "at its override's 1,000 ft / 20 kt CAS, motor 0 at 0.6 throttle, the others at the "
+             "start's"),
 }
 
 FT_PER = {"FT": 1.0, "M": 3.280839895, "IN": 1.0 / 12.0, "KM": 3280.839895}
@@ -799,7 +805,8 @@ def short_trim_error(e: str) -> str:
 
 # Engine types ftma supports; behind an unsupported thruster, ftma's check never reads the
 # engine file, so the others are listed from the XML.
-SUPPORTED_ENGINES = {"turbine_engine", "piston_engine"}
+SUPPORTED_ENGINES = {"turbine_engine", "piston_engine", "turboprop_engine", "rocket_engine", "electric_engine",
+                     "brushless_dc_motor"}
 
 
 def reason(r: dict, g: dict) -> str:
@@ -990,15 +997,15 @@ def write_md(path: str, meta: dict, results: list[dict]) -> None:
         L.append(f"- {summary_line(results, c)}")
     un = [r for r in results if r.get("untrimmed")]
     if un:
-        L.append(f"- Rockets, flown untrimmed (JSBSim cannot trim a rocket): {len(un)} compared, "
-                 f"{sum(1 for r in un if r['untrimmed'].get('match'))} match JSBSim.")
+        L.append(f"- Flown untrimmed (rockets, which JSBSim cannot trim, and the F450 quadcopter): "
+                 f"{len(un)} compared, {sum(1 for r in un if r['untrimmed'].get('match'))} match JSBSim.")
     L.append("")
     for c in CONDITIONS:
         L.append(f"## At {COND_TITLE[c]}")
         L.append("")
         table(L, results, c)
     if un:
-        L.append("## Rockets, flown untrimmed")
+        L.append("## Flown untrimmed: rockets and the quadcopter")
         L.append("")
         L.append("JSBSim's rocket engine (FGRocket) does not run while the integration is suspended, "
                  "which it is in `run_ic` and in every trim evaluation (the steady-state march "
@@ -1006,7 +1013,8 @@ def write_md(path: str, meta: dict, results: list[dict]) -> None:
                  "throttle has no effect and JSBSim's full trim of a rocket fails at any condition "
                  "(ftma models the same). Each rocket is therefore flown from its reset file's state, "
                  "untrimmed, in both programs (`compare_jsbsim.py --trim none`): engine 0's throttle "
-                 "from 0 s (+0.1 at 15 s), the same elevator doublet, the same tolerances.")
+                 "from 0 s (+0.1 at 15 s), the same elevator doublet, the same tolerances. The F450 "
+                 "quadcopter, which the full trim cannot balance either, is flown the same way.")
         L.append("")
         L.append("| aircraft | condition | matches JSBSim | max Δh (ft) | max ΔMach | max Δα (deg) | max Δθ (deg) | reason when not |")
         L.append("|---|---|---|---|---|---|---|---|")
@@ -1053,7 +1061,7 @@ def write_md(path: str, meta: dict, results: list[dict]) -> None:
         L.append("- ftma's check stops at an unsupported thruster and never reads the engine file. "
                  "Behind those thrusters, the aircraft XML names these engine types, which ftma "
                  "does not support either (ftma supports "
-                 + " and ".join(sorted(SUPPORTED_ENGINES)) + "): "
+                 + ", ".join(sorted(SUPPORTED_ENGINES)) + "): "
                  + ", ".join(f"<{t}> {c} aircraft" for t, c in eng.most_common()))
     L.append("")
     with open(path, "w", encoding="utf-8") as f:
