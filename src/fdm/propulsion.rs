@@ -62,8 +62,24 @@ pub fn propulsion(l: &mut Lane, m: &Model, dt: f32, trim: bool, steady: bool) {
             consume_fuel(l, m, e, dt);
         }
     }
+    if !trim && dt > 0.0 {
+        external_flows(l, m, dt);
+    }
     l.set_v3([b::FBX_PROP, b::FBY_PROP, b::FBZ_PROP], f);
     l.set_v3([b::L_PROP, b::M_PROP, b::N_PROP], mo);
+}
+
+/// FGTank::Calculate's transfer: each tank's `external-flow-rate-pps` drains it (negative)
+/// down to its unusable fuel or fills it (positive) up to its capacity, after the engines.
+fn external_flows(l: &mut Lane, m: &Model, dt: f32) {
+    for t in &m.tanks {
+        let flow = l.g(t.external_flow);
+        if flow < 0.0 {
+            rocket::drain(l, t, -flow * dt);
+        } else if flow > 0.0 {
+            l.s(t.contents, (l.g(t.contents) + flow * dt).min(t.capacity));
+        }
+    }
 }
 
 /// A direct (or nozzle) thruster's body force and moment about the CG: `thrust` (lbf) times

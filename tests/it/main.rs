@@ -14,6 +14,7 @@ mod electric;
 mod envelope;
 mod external_reactions;
 mod fcs_components;
+mod fuel_transfer;
 mod gpu_kernels;
 mod gpu_parity;
 mod gpu_train;

@@ -93,6 +93,9 @@ pub struct Tank {
     pub oxidizer: bool,
     /// The tank's own inertia about its centre, from its contents.
     pub inertia: TankInertia,
+    /// propulsion/tank[i]/external-flow-rate-pps (lbs/s; positive fills, negative drains):
+    /// a fuel system's transfer, applied after the engines draw.
+    pub external_flow: Slot,
 }
 
 /// How a tank's own inertia follows its contents (JSBSim FGTank::CalculateInertias).

@@ -118,7 +118,7 @@ impl Model {
             v.push(pm.weight);
             v.extend(pm.location);
         }
-        v.extend(self.tanks.iter().map(|t| t.contents));
+        v.extend(self.tanks.iter().flat_map(|t| [t.contents, t.external_flow]));
         for x in &self.external {
             v.push(x.magnitude);
             v.extend(x.direction);

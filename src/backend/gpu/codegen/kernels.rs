@@ -227,6 +227,14 @@ impl Gen<'_> {
                 Self::v3(e.thruster.location)
             );
         }
+        // FGTank::Calculate's external flow (propulsion.rs `external_flows`), after the engines.
+        for t in &m.tanks {
+            let (c, x, u, cap) = (t.contents, t.external_flow, lit(t.unusable), lit(t.capacity));
+            let _ = writeln!(
+                s,
+                "    if !trim && dt > 0.0 {{ let flow = g({x}u); if flow < 0.0 {{ let now = g({c}u); let used = -flow * dt; if now - used >= {u} {{ put({c}u, now - used); }} else if now > {u} {{ put({c}u, {u}); }} }} else if flow > 0.0 {{ put({c}u, min(g({c}u) + flow * dt, {cap})); }} }}"
+            );
+        }
         s.push_str("    put(B_FBX_PROP, f.x);\n    put(B_FBY_PROP, f.y);\n    put(B_FBZ_PROP, f.z);\n    put(B_L_PROP, mo.x);\n    put(B_M_PROP, mo.y);\n    put(B_N_PROP, mo.z);\n}\n\n");
         s.push_str(&drives);
         self.out.push_str(&s);

@@ -29,6 +29,7 @@ pub(super) fn define_tanks(bld: &mut Builder, parts: &Parts) -> Vec<Tank> {
             bld.slots[cap as usize].constant = true;
             bld.define(&format!("propulsion/{}/priority", indexed("tank", i)), t.priority as f64);
             bld.define(&format!("propulsion/{}/density-lbs_per_gal", indexed("tank", i)), t.density);
+            let external_flow = bld.define(&format!("propulsion/{}/external-flow-rate-pps", indexed("tank", i)), 0.0);
             Tank {
                 contents,
                 capacity: t.capacity as f32,
@@ -37,6 +38,7 @@ pub(super) fn define_tanks(bld: &mut Builder, parts: &Parts) -> Vec<Tank> {
                 priority: t.priority,
                 oxidizer: t.oxidizer,
                 inertia: tank_inertia(t),
+                external_flow,
             }
         })
         .collect();
