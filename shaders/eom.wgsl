@@ -184,14 +184,14 @@ fn derived() {
 
 fn accelerations() {
     let f = vec3<f32>(
-        g(B_FBX_AERO) + g(B_FBX_PROP) + g(B_FBX_EXT) + g(B_FBX_GEAR),
-        g(B_FBY_AERO) + g(B_FBY_PROP) + g(B_FBY_EXT) + g(B_FBY_GEAR),
-        g(B_FBZ_AERO) + g(B_FBZ_PROP) + g(B_FBZ_EXT) + g(B_FBZ_GEAR),
+        g(B_FBX_AERO) + g(B_FBX_PROP) + g(B_FBX_EXT) + g(B_FBX_GEAR) + g(B_FBX_BUOY),
+        g(B_FBY_AERO) + g(B_FBY_PROP) + g(B_FBY_EXT) + g(B_FBY_GEAR) + g(B_FBY_BUOY),
+        g(B_FBZ_AERO) + g(B_FBZ_PROP) + g(B_FBZ_EXT) + g(B_FBZ_GEAR) + g(B_FBZ_BUOY),
     );
     let m = vec3<f32>(
-        g(B_L_AERO) + g(B_L_PROP) + g(B_L_EXT) + g(B_L_GEAR),
-        g(B_M_AERO) + g(B_M_PROP) + g(B_M_EXT) + g(B_M_GEAR),
-        g(B_N_AERO) + g(B_N_PROP) + g(B_N_EXT) + g(B_N_GEAR),
+        g(B_L_AERO) + g(B_L_PROP) + g(B_L_EXT) + g(B_L_GEAR) + g(B_L_BUOY),
+        g(B_M_AERO) + g(B_M_PROP) + g(B_M_EXT) + g(B_M_GEAR) + g(B_M_BUOY),
+        g(B_N_AERO) + g(B_N_PROP) + g(B_N_EXT) + g(B_N_GEAR) + g(B_N_BUOY),
     );
     put(B_FBX_TOTAL, f.x);
     put(B_FBY_TOTAL, f.y);

@@ -174,11 +174,13 @@ pub fn accelerations(l: &mut Lane) {
     let f = l.v3([b::FBX_AERO, b::FBY_AERO, b::FBZ_AERO])
         + l.v3([b::FBX_PROP, b::FBY_PROP, b::FBZ_PROP])
         + l.v3([b::FBX_EXT, b::FBY_EXT, b::FBZ_EXT])
-        + l.v3([b::FBX_GEAR, b::FBY_GEAR, b::FBZ_GEAR]);
+        + l.v3([b::FBX_GEAR, b::FBY_GEAR, b::FBZ_GEAR])
+        + l.v3([b::FBX_BUOY, b::FBY_BUOY, b::FBZ_BUOY]);
     let m = l.v3([b::L_AERO, b::M_AERO, b::N_AERO])
         + l.v3([b::L_PROP, b::M_PROP, b::N_PROP])
         + l.v3([b::L_EXT, b::M_EXT, b::N_EXT])
-        + l.v3([b::L_GEAR, b::M_GEAR, b::N_GEAR]);
+        + l.v3([b::L_GEAR, b::M_GEAR, b::N_GEAR])
+        + l.v3([b::L_BUOY, b::M_BUOY, b::N_BUOY]);
     l.set_v3([b::FBX_TOTAL, b::FBY_TOTAL, b::FBZ_TOTAL], f);
     l.set_v3([b::L_TOTAL, b::M_TOTAL, b::N_TOTAL], m);
     let acc = f / l.g(b::MASS);

@@ -160,10 +160,13 @@ pub fn set_running(batch: &mut Batch) {
     }
 }
 
-/// Applies an IC to every instance and runs JSBSim's run_ic pass.
+/// Applies an IC to every instance and runs JSBSim's run_ic pass. An aircraft with gas cells
+/// runs it twice: JSBSim's RunIC runs the models once in `Initialize` and once more, and a
+/// gas cell's state (its temperature follows the last pass's ideal volume change) keeps both.
 pub fn initialize(batch: &mut Batch, ic: &InitialCondition) {
     for i in 0..batch.n {
         apply(batch, i, ic);
     }
-    batch.run(1, Mode::INIT);
+    let passes = if batch.model.buoyancy.totals.is_some() { 2 } else { 1 };
+    batch.run(passes, Mode::INIT);
 }

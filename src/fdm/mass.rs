@@ -1,8 +1,9 @@
 //! FGMassBalance: weight, CG and inertia from the empty aircraft, point masses and tank
 //! contents. As in JSBSim, the tanks' contents are those after the previous frame's
-//! Propulsion run, and their parallel-axis terms use the CG of the previous frame.
+//! Propulsion run, and their parallel-axis terms use the CG of the previous frame. The gas of
+//! the gas cells (mass, moment, inertia) is that of the previous frame's BuoyantForces run.
 
-use crate::fdm::ir::{MassBalance, Tank, TankInertia};
+use crate::fdm::ir::{GasTotals, MassBalance, Tank, TankInertia};
 use crate::fdm::lane::Lane;
 use crate::fdm::props::b;
 use glam::Vec3;
@@ -64,7 +65,7 @@ pub fn tank_own_inertia(law: TankInertia, contents: f32) -> Vec3 {
 }
 
 /// Runs MassBalance for one lane.
-pub fn mass_balance(l: &mut Lane, mb: &MassBalance, tanks: &[Tank]) {
+pub fn mass_balance(l: &mut Lane, mb: &MassBalance, tanks: &[Tank], gas: Option<GasTotals>) {
     let f = |v: [f64; 3]| Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32);
     let cg_old = l.v3([b::CG_X, b::CG_Y, b::CG_Z]);
     // Tanks, with last frame's CG.
@@ -92,6 +93,10 @@ pub fn mass_balance(l: &mut Lane, mb: &MassBalance, tanks: &[Tank]) {
         weight += w;
         moment += w * l.v3(pm.location);
     }
+    if let Some(g) = gas {
+        weight += l.g(g.mass) * crate::fdm::ir::buoyancy::SLUG_TO_LB as f32;
+        moment += l.v3(g.moment);
+    }
     let cg = moment / weight;
     let bi = mb.base_inertia;
     let mut j = Inertia6 {
@@ -106,6 +111,10 @@ pub fn mass_balance(l: &mut Lane, mb: &MassBalance, tanks: &[Tank]) {
         j = add6(j, Inertia6 { d: Vec3::new(o[0][0] as f32, o[1][1] as f32, o[2][2] as f32), o: Vec3::ZERO });
     }
     j = add6(j, tj);
+    if let Some(g) = gas {
+        let i = g.inertia;
+        j = add6(j, Inertia6 { d: l.v3([i[0], i[1], i[2]]), o: l.v3([i[3], i[4], i[5]]) });
+    }
     l.s(b::WEIGHT, weight);
     l.s(b::MASS, weight * LB_TO_SLUG);
     l.set_v3([b::CG_X, b::CG_Y, b::CG_Z], cg);

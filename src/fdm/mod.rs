@@ -6,6 +6,7 @@
 
 pub mod atmosphere;
 pub mod aux;
+pub mod buoyancy;
 pub mod cpu;
 pub mod earth;
 pub mod eci;

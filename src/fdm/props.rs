@@ -253,6 +253,9 @@ builtins! {
     FBX_GEAR = "forces/fbx-gear-lbs", 0.0, Computed;
     FBY_GEAR = "forces/fby-gear-lbs", 0.0, Computed;
     FBZ_GEAR = "forces/fbz-gear-lbs", 0.0, Computed;
+    FBX_BUOY = "forces/fbx-buoyancy-lbs", 0.0, Computed;
+    FBY_BUOY = "forces/fby-buoyancy-lbs", 0.0, Computed;
+    FBZ_BUOY = "forces/fbz-buoyancy-lbs", 0.0, Computed;
     FBX_TOTAL = "forces/fbx-total-lbs", 0.0, Computed;
     FBY_TOTAL = "forces/fby-total-lbs", 0.0, Computed;
     FBZ_TOTAL = "forces/fbz-total-lbs", 0.0, Computed;
@@ -268,6 +271,9 @@ builtins! {
     L_GEAR = "moments/l-gear-lbsft", 0.0, Computed;
     M_GEAR = "moments/m-gear-lbsft", 0.0, Computed;
     N_GEAR = "moments/n-gear-lbsft", 0.0, Computed;
+    L_BUOY = "moments/l-buoyancy-lbsft", 0.0, Computed;
+    M_BUOY = "moments/m-buoyancy-lbsft", 0.0, Computed;
+    N_BUOY = "moments/n-buoyancy-lbsft", 0.0, Computed;
     L_TOTAL = "moments/l-total-lbsft", 0.0, Computed;
     M_TOTAL = "moments/m-total-lbsft", 0.0, Computed;
     N_TOTAL = "moments/n-total-lbsft", 0.0, Computed;

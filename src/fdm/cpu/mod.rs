@@ -216,7 +216,7 @@ impl Batch {
 
 /// One JSBSim frame (`FGFDMExec::Run`) on one chunk, models in JSBSim's order:
 /// Propagate, Atmosphere, FCS, MassBalance, Auxiliary, Propulsion, Aerodynamics,
-/// ExternalReactions, Accelerations.
+/// ExternalReactions, BuoyantForces, Accelerations.
 pub fn run_frame(m: &Model, x: &mut [f32], w: usize, mode: Mode, seed: u32) {
     use crate::fdm::{aux, eom, forces, mass, propulsion};
     if mode.dt > 0.0 {
@@ -252,7 +252,7 @@ pub fn run_frame(m: &Model, x: &mut [f32], w: usize, mode: Mode, seed: u32) {
         x.copy_within(cmd * w..(cmd + 1) * w, pos * w);
     }
     ops::run(&m.fcs, x, w, &ctx);
-    for_lanes(x, w, |l| mass::mass_balance(l, &m.mass, &m.tanks));
+    for_lanes(x, w, |l| mass::mass_balance(l, &m.mass, &m.tanks, m.buoyancy.totals));
     for_lanes(x, w, |l| aux::auxiliary(l, &m.metrics));
     ops::run(&m.propulsion_fns, x, w, &ctx);
     for_lanes(x, w, |l| propulsion::propulsion(l, m, mode.dt, mode.dt == 0.0, mode.trimming));
@@ -261,6 +261,7 @@ pub fn run_frame(m: &Model, x: &mut [f32], w: usize, mode: Mode, seed: u32) {
     for_lanes(x, w, |l| {
         forces::aerodynamics(l, m);
         forces::external(l, m);
+        crate::fdm::buoyancy::buoyant_forces(l, &m.buoyancy, mode.dt);
         eom::accelerations(l);
         let bad = !(l.g(b::VN_DOT).is_finite() && l.g(b::VD_DOT).is_finite() && l.g(b::QIDOT).is_finite() && l.g(b::H_SL_FT).is_finite());
         if bad {

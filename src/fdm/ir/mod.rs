@@ -13,6 +13,7 @@
 //! here, so `crate::fdm::ir::{Op, Pid, Model, ...}` is the one path to use.
 
 pub mod aircraft;
+pub mod buoyancy;
 pub mod engines;
 pub mod filters;
 pub mod measure;
@@ -21,6 +22,7 @@ pub mod rocket;
 mod slot;
 
 pub use aircraft::*;
+pub use buoyancy::{Ballonet, Buoyancy, Envelope, EnvelopeSlots, GasCell, GasTotals};
 pub use engines::*;
 pub use filters::*;
 pub use measure::{Measure, Measured as MeasuredVector, MAG_FIELD};
@@ -85,6 +87,8 @@ pub struct Model {
     pub engines: Vec<Engine>,
     pub tanks: Vec<Tank>,
     pub external: Vec<ExternalForce>,
+    /// Gas cells (FGBuoyantForces).
+    pub buoyancy: Buoyancy,
     /// Sections read but not simulated (e.g. ground reactions), for the user.
     pub notes: Vec<String>,
     /// The model reads an `orbital/*` property, so the frame computes the orbital elements.
@@ -122,6 +126,19 @@ impl Model {
         for x in &self.external {
             v.push(x.magnitude);
             v.extend(x.direction);
+        }
+        for c in &self.buoyancy.cells {
+            v.push(c.buoyancy);
+            let envs = std::iter::once((&c.slots, None, None)).chain(c.ballonets.iter().map(|b| (&b.slots, Some(b.heat_flow), b.blower)));
+            for (s, flow, blower) in envs {
+                v.extend([s.temp, s.pressure, s.volume, s.contents, s.valve_open, s.dvolume]);
+                v.extend(s.heat.into_iter().chain(flow).chain(blower));
+            }
+        }
+        if let Some(t) = &self.buoyancy.totals {
+            v.push(t.mass);
+            v.extend(t.moment);
+            v.extend(t.inertia);
         }
         for e in &self.engines {
             let s = &e.slots;

@@ -11,6 +11,7 @@
 //! refused by name before it is opened.
 
 pub(crate) mod aircraft;
+pub(crate) mod buoyancy;
 pub mod embedded;
 pub(crate) mod engine_files;
 pub(crate) mod external;
@@ -36,6 +37,7 @@ pub struct Parts {
     pub mass: aircraft::MassAst,
     pub contacts: Vec<(String, bool)>,
     pub external: Vec<external::ExternalAst>,
+    pub gas_cells: Vec<buoyancy::GasCellAst>,
     pub declared: Vec<fcs::Declared>,
     pub engines: Vec<aircraft::EngineAst>,
     pub tanks: Vec<aircraft::TankAst>,
@@ -101,6 +103,7 @@ pub fn read_parts(file: &Path, root: Option<&Path>, issues: &mut Vec<LoadIssue>)
         "mass_balance",
         "ground_reactions",
         "external_reactions",
+        "buoyant_forces",
         "propulsion",
         "system",
         "autopilot",
@@ -159,6 +162,21 @@ pub fn read_parts(file: &Path, root: Option<&Path>, issues: &mut Vec<LoadIssue>)
         let read = |c: &mut Ctx, n: roxmltree::Node, p: &mut Parts| {
             let (ext, decl) = external::parse_external(c, n);
             p.external = ext;
+            p.declared.extend(decl);
+        };
+        match e.attribute("file") {
+            Some(f) => {
+                if let Some(path) = confine.check(&mut c, e, f, section_file(&dir, f)) {
+                    with_file(&path, &mut parts, c.issues, read);
+                }
+            }
+            None => read(&mut c, e, &mut parts),
+        }
+    }
+    for e in find("buoyant_forces") {
+        let read = |c: &mut Ctx, n: roxmltree::Node, p: &mut Parts| {
+            let (cells, decl) = buoyancy::parse_buoyant_forces(c, n);
+            p.gas_cells = cells;
             p.declared.extend(decl);
         };
         match e.attribute("file") {

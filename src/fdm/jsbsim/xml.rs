@@ -403,6 +403,9 @@ pub fn unit_factor(from: &str, to: &str) -> Option<f64> {
             "PA" => ("P", 0.020_885_434_233_150_13),
             "INHG" => ("P", 70.726_232_321_1),
             "SEC" => ("T", 1.0),
+            // A valve coefficient (FGGasCell): JSBSim's m⁴ → ft⁴ over its kg → slug.
+            "FT4*SEC/SLUG" => ("VC", 1.0),
+            "M4*SEC/KG" => ("VC", 3.280_839_895_013_123_f64.powi(4) / 0.068_521_68),
             _ => return None,
         })
     };

@@ -46,6 +46,18 @@ impl Gen<'_> {
                 pm.weight, l[0], l[1], l[2]
             );
         }
+        if let Some(g) = m.buoyancy.totals {
+            let gm = g.moment;
+            let _ = writeln!(
+                s,
+                "    weight += g({}u) * {};\n    moment += g3({}u, {}u, {}u);",
+                g.mass,
+                lit(crate::fdm::ir::buoyancy::SLUG_TO_LB as f32),
+                gm[0],
+                gm[1],
+                gm[2]
+            );
+        }
         s.push_str("    let cg = vec3<f32>(moment.x / weight, moment.y / weight, moment.z / weight);\n");
         let bi = mb.base_inertia;
         let _ = writeln!(
@@ -74,7 +86,12 @@ impl Gen<'_> {
                 lit(o[2][2] as f32)
             );
         }
-        s.push_str("    j = add6(j, tj);\n    mass_finish(weight, cg, j, fuel);\n}\n\n");
+        s.push_str("    j = add6(j, tj);\n");
+        if let Some(g) = m.buoyancy.totals {
+            let i = g.inertia;
+            let _ = writeln!(s, "    j = add6(j, Inertia6(g3({}u, {}u, {}u), g3({}u, {}u, {}u)));", i[0], i[1], i[2], i[3], i[4], i[5]);
+        }
+        s.push_str("    mass_finish(weight, cg, j, fuel);\n}\n\n");
         self.out.push_str(&s);
     }
 

@@ -13,6 +13,7 @@
 //! prelude constants are in `prelude`, the literals in `literals`, the op statements in
 //! `ops`, the per-aircraft loops in `kernels` and the task in `task`.
 
+mod buoyancy;
 mod kernels;
 mod literals;
 mod ops;
@@ -175,6 +176,7 @@ pub fn generate(model: &Model, task: &TaskSpec, o: &KernelOptions) -> Result<Gen
     gen.engines();
     gen.mass_balance();
     gen.external();
+    gen.buoyancy();
     gen.orbital();
     gen.ops_fn("fcs_ops", &model.fcs)?;
     gen.ops_fn("propulsion_ops", &model.propulsion_fns)?;

@@ -11,11 +11,12 @@
 //! `builder` (slot allocation, name resolution, functions), `fold` (constant folding and
 //! common subexpressions), `expr` (function expressions and tables), `components` (each
 //! flight-control component), `channels` (the FCS phase and channel gates), `propulsion`
-//! (tanks and engines), `aero` (the aerodynamic axes), `external` (external reactions), `mass` (metrics, point masses,
+//! (tanks and engines), `aero` (the aerodynamic axes), `external` (external reactions), `buoyancy` (gas cells), `mass` (metrics, point masses,
 //! inertia).
 
 mod aero;
 mod builder;
+mod buoyancy;
 mod channels;
 mod components;
 mod engine_names;
@@ -46,6 +47,7 @@ pub fn lower(parts: Parts, issues: &mut Vec<LoadIssue>) -> Model {
     let point_masses = mass::define_point_masses(&mut bld, &parts);
     let tanks = propulsion::define_tanks(&mut bld, &parts);
     let external = external::define_external(&mut bld, &parts.external);
+    let buoyancy = buoyancy::define_buoyancy(&mut bld, &parts.gas_cells);
     let engine_slots = propulsion::define_engine_slots(&mut bld, &parts);
     declare_properties(&mut bld, &parts);
     channels::define_outputs(&mut bld, &parts);
@@ -55,6 +57,7 @@ pub fn lower(parts: Parts, issues: &mut Vec<LoadIssue>) -> Model {
     let (engines, propulsion_ops) = propulsion::lower_engines(&mut bld, &parts, &engine_slots, &tanks);
     let (aero, mut aero_ops) = aero::lower_aero(&mut bld, &parts.aero);
     aero_ops.extend(external::lower_magnitudes(&mut bld, &parts.external, &external));
+    aero_ops.extend(buoyancy::lower_functions(&mut bld, &parts.gas_cells, &buoyancy));
     let mass = mass::mass_balance(&mut bld, &parts, point_masses);
 
     issues.extend(bld.issues);
@@ -78,6 +81,7 @@ pub fn lower(parts: Parts, issues: &mut Vec<LoadIssue>) -> Model {
         engines,
         tanks,
         external,
+        buoyancy,
         notes,
         orbital: bld.reads_orbital,
     }
@@ -148,6 +152,9 @@ fn register_functions(bld: &mut Builder, parts: &Parts) {
         register_fn(bld, f, Phase::Aero);
     }
     for f in parts.external.iter().filter_map(|x| x.function.as_ref()) {
+        register_fn(bld, f, Phase::Aero);
+    }
+    for f in buoyancy::functions(&parts.gas_cells) {
         register_fn(bld, f, Phase::Aero);
     }
     for ax in &parts.aero.axes {
