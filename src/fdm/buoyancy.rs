@@ -1,6 +1,7 @@
-//! FGBuoyantForces for one lane: each gas cell's FGGasCell::Calculate (temperature from its
-//! heat functions and adiabatic work, pressure with the relief limit, manual valving, its
-//! ballonets' FGBallonet::Calculate, safety valving, volume and gross buoyancy), the
+//! FGBuoyantForces for one lane: each gas cell's FGGasCell::Calculate as JSBSim 1.3.3 has it
+//! (temperature from its heat functions and adiabatic work, pressure with the relief limit,
+//! manual valving, its ballonets' FGBallonet::Calculate, safety valving, volume and gross
+//! buoyancy), the
 //! buoyancy as a force along local up at the cell's location, and the gas totals (mass,
 //! moment, inertia about this frame's CG) the next frame's mass balance adds.
 //!
@@ -97,17 +98,10 @@ fn ballonet(l: &mut Lane, bl: &Ballonet, parent_t: f64, parent_p: f64, air: Air,
     let relief = p > air.p + e.max_overpressure;
     if e.valve_coefficient > 0.0 && (open > 0.0 || relief) {
         let valved = if relief { 1.0 } else { open } * e.valve_coefficient * (p - air.p) * dt;
-        let equilibrium = air.p * e.max_volume / (R_GAS * t);
-        c = equilibrium.max(c - p * valved / (R_GAS * t));
+        // JSBSim 1.3.3 keeps at least one mole (later versions clamp at ambient pressure).
+        c = (c - p * valved / (R_GAS * t)).max(1.0);
     }
     l.s(s.temp, t as f32);
-    if c <= 0.0 {
-        l.s(s.contents, 0.0);
-        l.s(s.pressure, parent_p as f32);
-        l.s(s.volume, 0.0);
-        l.s(s.dvolume, 0.0);
-        return MassProps::default();
-    }
     l.s(s.contents, c as f32);
     l.s(s.pressure, p as f32);
     l.s(s.volume, (c * R_GAS * t / p) as f32);
@@ -131,10 +125,11 @@ fn cell(l: &mut Lane, gc: &GasCell, air: Air, dt: f64, cg: Vec3) -> (f64, MassPr
     let p = f32r(if ideal > air.p + e.max_overpressure { air.p + e.max_overpressure } else { ideal.max(air.p) });
     let open = l.g(s.valve_open) as f64;
     if e.valve_coefficient > 0.0 && open > 0.0 {
-        let gas_volume = c * R_GAS * t / p;
-        let height = (2.0 * e.radius[2] + e.width[2]) * (gas_volume / e.max_volume).min(1.0);
+        // JSBSim 1.3.3: the whole cell's height, whatever its fullness, and no floor on the
+        // pressure difference (later versions scale the height and clamp at zero).
+        let height = 2.0 * e.radius[2] + e.width[2];
         let gas_rho = gc.molar_mass * p / (R_GAS * t);
-        let dp = (p + height * air.g * (air.rho - gas_rho) - air.p).max(0.0);
+        let dp = p + height * air.g * (air.rho - gas_rho) - air.p;
         let valved = open * e.valve_coefficient * dp * dt;
         c = (c - p * valved / (R_GAS * t)).max(0.0);
     }
@@ -149,15 +144,7 @@ fn cell(l: &mut Lane, gc: &GasCell, air: Air, dt: f64, cg: Vec3) -> (f64, MassPr
     if c * R_GAS * t / (e.max_volume - bv) > air.p + e.max_overpressure {
         c = (air.p + e.max_overpressure) * (e.max_volume - bv) / (R_GAS * t);
     }
-    if c <= 0.0 {
-        l.s(s.contents, 0.0);
-        l.s(s.pressure, air.p as f32);
-        l.s(s.volume, bv as f32);
-        l.s(s.dvolume, 0.0);
-        let lift = bv * air.rho * air.g;
-        l.s(gc.buoyancy, lift as f32);
-        return (lift, mp);
-    }
+    // An empty cell (JSBSim 1.3.3 has no case of its own) holds its ballonets' volume.
     l.s(s.contents, c as f32);
     let c = l.g(s.contents) as f64;
     let volume = c * R_GAS * t / p + bv;

@@ -8,6 +8,7 @@ mod gpu_support;
 mod bad_input;
 mod batch_compaction;
 mod bench_cli;
+mod buoyancy;
 mod completions;
 mod electric;
 mod envelope;

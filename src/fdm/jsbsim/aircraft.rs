@@ -475,7 +475,7 @@ pub fn parse_aero(c: &mut Ctx, n: roxmltree::Node) -> AeroAst {
                 Some(f) => a.rp_shift = function::parse_function(c, f, None),
                 None => c.err(e, "<aero_ref_pt_shift_x> needs a <function>"),
             },
-            "documentation" | "description" => {}
+            "documentation" | "description" | "limitation" => {}
             other => c.err(e, format!("unsupported element <{other}> in <aerodynamics>")),
         }
     }

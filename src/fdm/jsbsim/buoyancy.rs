@@ -137,7 +137,7 @@ pub fn parse_buoyant_forces(c: &mut Ctx, n: roxmltree::Node) -> (Vec<GasCellAst>
                 value: e.attribute("value").and_then(xml::parse_number).unwrap_or(0.0),
                 loc: c.loc(e),
             }),
-            "documentation" | "description" => {}
+            "documentation" | "description" | "limitation" => {}
             other => c.err(e, format!("unsupported element <{other}> in <buoyant_forces>")),
         }
     }

@@ -137,7 +137,7 @@ pub fn read_parts(file: &Path, root: Option<&Path>, issues: &mut Vec<LoadIssue>)
     }
     for e in find("mass_balance") {
         if let Some(f) = e.attribute("file") {
-            if let Some(path) = confine.check(&mut c, e, f, dir.join(f)) {
+            if let Some(path) = confine.check(&mut c, e, f, section_file(&dir, f)) {
                 with_file(&path, &mut parts, c.issues, |c, n, p| p.mass = aircraft::parse_mass(c, n));
             }
         } else {
@@ -205,7 +205,7 @@ pub fn read_parts(file: &Path, root: Option<&Path>, issues: &mut Vec<LoadIssue>)
     }
     for e in find("aerodynamics") {
         if let Some(f) = e.attribute("file") {
-            if let Some(path) = confine.check(&mut c, e, f, dir.join(f)) {
+            if let Some(path) = confine.check(&mut c, e, f, section_file(&dir, f)) {
                 with_file(&path, &mut parts, c.issues, |c, n, p| p.aero = aircraft::parse_aero(c, n));
             }
         } else {

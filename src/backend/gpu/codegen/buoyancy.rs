@@ -54,18 +54,17 @@ fn ballonet(b: &Ballonet) -> String {
     if e.valve_coefficient > 0.0 {
         let _ = writeln!(
             o,
-            "            let open = g({}u); let relief = pb > air_p + {mop}; if open > 0.0 || relief {{ var k = open; if relief {{ k = 1.0; }} let valved = k * {vc} * (pb - air_p) * dt; c = max(air_p * {mv} / ({r} * tb), c - pb * valved / ({r} * tb)); }}",
+            "            let open = g({}u); let relief = pb > air_p + {mop}; if open > 0.0 || relief {{ var k = open; if relief {{ k = 1.0; }} let valved = k * {vc} * (pb - air_p) * dt; c = max(1.0, c - pb * valved / ({r} * tb)); }}",
             s.valve_open,
             mop = l(e.max_overpressure),
             vc = l(e.valve_coefficient),
-            mv = l(e.max_volume),
             r = l(R_GAS)
         );
     }
     let _ = writeln!(o, "            put({}u, tb);", s.temp);
     let _ = writeln!(
         o,
-        "            if c <= 0.0 {{ put({c}u, 0.0); put({p}u, p); put({v}u, 0.0); put({dv}u, 0.0); }} else {{ put({c}u, c); put({p}u, pb); put({v}u, c * {r} * tb / pb); put({dv}u, {}); let m = c * {ma}; {} }}",
+        "            {{ put({c}u, c); put({p}u, pb); put({v}u, c * {r} * tb / pb); put({dv}u, {}); let m = c * {ma}; {} }}",
         dvi("c", "tb", "pb", "t0", "p0"),
         mass_props(e),
         c = s.contents,
@@ -107,10 +106,9 @@ fn cell(gc: &GasCell) -> String {
     if e.valve_coefficient > 0.0 {
         let _ = writeln!(
             o,
-            "        {{ let open = g({}u); if open > 0.0 {{ let gas_volume = c * {r} * t / p; let height = {h} * min(1.0, gas_volume / {mv}); let gas_rho = {mg} * p / ({r} * t); let dp = max(0.0, p + height * grav * (air_rho - gas_rho) - air_p); let valved = open * {vc} * dp * dt; c = max(0.0, c - p * valved / ({r} * t)); }} }}",
+            "        {{ let open = g({}u); if open > 0.0 {{ let gas_rho = {mg} * p / ({r} * t); let dp = p + {h} * grav * (air_rho - gas_rho) - air_p; let valved = open * {vc} * dp * dt; c = max(0.0, c - p * valved / ({r} * t)); }} }}",
             s.valve_open,
             h = l(2.0 * e.radius[2] + e.width[2]),
-            mv = l(e.max_volume),
             mg = l(gc.molar_mass),
             vc = l(e.valve_coefficient)
         );
@@ -127,11 +125,10 @@ fn cell(gc: &GasCell) -> String {
     );
     let _ = writeln!(
         o,
-        "        var lift = 0.0;\n        if c <= 0.0 {{ put({c}u, 0.0); put({p}u, air_p); put({v}u, bv); put({dv}u, 0.0); lift = bv * air_rho * grav; }} else {{ put({c}u, c); let vol = c * {r} * t / p + bv; put({v}u, vol); put({dv}u, {}); lift = vol * air_rho * grav; let bm = cm; let bmo = cmo; let bj = cj; cm = 0.0; cmo = vec3<f32>(0.0); cj = Inertia6(vec3<f32>(0.0), vec3<f32>(0.0)); let m = c * {mg}; {} cm += bm; cmo += bmo; cj = add6(cj, bj); }}",
+        "        var lift = 0.0;\n        {{ put({c}u, c); let vol = c * {r} * t / p + bv; put({v}u, vol); put({dv}u, {}); lift = vol * air_rho * grav; let bm = cm; let bmo = cmo; let bj = cj; cm = 0.0; cmo = vec3<f32>(0.0); cj = Inertia6(vec3<f32>(0.0), vec3<f32>(0.0)); let m = c * {mg}; {} cm += bm; cmo += bmo; cj = add6(cj, bj); }}",
         dvi("c", "t", "p", "t0", "p0"),
         mass_props(e),
         c = s.contents,
-        p = s.pressure,
         v = s.volume,
         dv = s.dvolume,
         mg = l(gc.molar_mass)

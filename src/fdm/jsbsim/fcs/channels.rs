@@ -32,7 +32,7 @@ pub fn parse_block(c: &mut Ctx, n: roxmltree::Node) -> Block {
                     block.channels.push(ch);
                 }
             }
-            "documentation" | "description" | "fileheader" => {}
+            "documentation" | "description" | "limitation" | "fileheader" => {}
             other => c.err(e, format!("unsupported element <{other}> in a system (expected property, function or channel)")),
         }
     }
