@@ -172,6 +172,9 @@ fn derived() {
     put(B_LON_RAD, lon);
     put(B_LON_DEG, to_deg(lon));
     put(B_RADIUS_FT, gc.x);
+    let vrp_off = mul_t(c, structural_to_body(g3(B_VRP_X_IN, B_VRP_Y_IN, B_VRP_Z_IN), g3(B_CG_X, B_CG_Y, B_CG_Z)));
+    put(B_VRP_LAT_GC_DEG, to_deg(gc.y + vrp_off.x / gc.x));
+    put(B_VRP_LON_DEG, to_deg(lon + vrp_off.y / (gc.x * cos(gc.y))));
     put(B_SEA_LEVEL_RADIUS, rsl);
     put(B_H_SL_M, h * 0.3048);
     put(B_GEOD_ALT_FT, h);

@@ -158,6 +158,12 @@ pub fn derived(l: &mut Lane) {
     l.s(b::LON_RAD, lon);
     l.s(b::LON_DEG, lon.to_degrees());
     l.s(b::RADIUS_FT, radius);
+    // The visual reference point: its offset from last frame's CG, turned to NED, moves the
+    // geocentric latitude by north / r and the longitude by east / (r cos φc).
+    let off = c.transpose()
+        * crate::fdm::mass::structural_to_body(l.v3([b::VRP_X_IN, b::VRP_Y_IN, b::VRP_Z_IN]), l.v3([b::CG_X, b::CG_Y, b::CG_Z]));
+    l.s(b::VRP_LAT_GC_DEG, (lat_gc + off.x / radius).to_degrees());
+    l.s(b::VRP_LON_DEG, (lon + off.y / (radius * lat_gc.cos())).to_degrees());
     l.s(b::SEA_LEVEL_RADIUS, rsl);
     l.s(b::H_SL_M, h * 0.3048);
     l.s(b::GEOD_ALT_FT, h);

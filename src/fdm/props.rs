@@ -122,6 +122,12 @@ builtins! {
     LAT_GC_DEG = "position/lat-gc-deg", 0.0, Computed;
     LON_RAD = "position/long-gc-rad", 0.0, Computed;
     LON_DEG = "position/long-gc-deg", 0.0, Computed;
+    // --- the visual reference point (FGAircraft's metrics, FGPropagate's VRP location) ---
+    VRP_X_IN = "metrics/visualrefpoint-x-in", 0.0, Computed;
+    VRP_Y_IN = "metrics/visualrefpoint-y-in", 0.0, Computed;
+    VRP_Z_IN = "metrics/visualrefpoint-z-in", 0.0, Computed;
+    VRP_LAT_GC_DEG = "position/vrp-gc-latitude_deg", 0.0, Computed;
+    VRP_LON_DEG = "position/vrp-longitude_deg", 0.0, Computed;
     RADIUS_FT = "position/radius-to-vehicle-ft", 0.0, Computed;
     SEA_LEVEL_RADIUS = "inertial/sea-level-radius_ft", 0.0, Computed;
     VG = "velocities/vg-fps", 0.0, Computed;

@@ -69,6 +69,9 @@ pub(super) fn mass_balance(bld: &mut Builder, parts: &Parts, point_masses: Vec<P
 fn set_metric_slots(bld: &mut Builder, m: &Metrics) {
     let set = |bld: &mut Builder, s: Slot, v: f64| bld.set_init(s, v);
     set(bld, b::SW, m.wing_area);
+    set(bld, b::VRP_X_IN, m.vrp[0]);
+    set(bld, b::VRP_Y_IN, m.vrp[1]);
+    set(bld, b::VRP_Z_IN, m.vrp[2]);
     set(bld, b::BW, m.wing_span);
     set(bld, b::CBARW, m.chord);
     set(bld, b::IW_RAD, m.wing_incidence);
