@@ -3,7 +3,7 @@
 //! its state, and the gas totals that the next frame's mass balance adds (FGMassBalance's
 //! `in.GasMass`, `in.GasMoment`, `in.GasInertia`).
 
-use super::Slot;
+use super::slot::Slot;
 
 /// An envelope's shape and valving (FGGasCell and FGBallonet alike).
 #[derive(Debug, Clone, PartialEq)]
