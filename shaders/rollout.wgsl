@@ -23,7 +23,9 @@ fn run_frame(dt: f32) {
     aero_ops();
     aerodynamics();
     external_forces();
-    buoyant_forces(dt);
+    buoyant_forces_first(dt);
+    ballonet_ops();
+    buoyant_forces_finish(dt);
     accelerations();
     let bad = !(is_finite(g(B_VN_DOT)) && is_finite(g(B_VD_DOT)) && is_finite(g(B_QIDOT)) && is_finite(g(B_H_SL_FT)));
     if bad {

@@ -110,10 +110,12 @@ fn ballonet(l: &mut Lane, bl: &Ballonet, parent_t: f64, parent_p: f64, air: Air,
     inertia(e, mass, cg)
 }
 
-/// FGGasCell::Calculate; returns the buoyancy (lbs) and the cell's mass properties.
-fn cell(l: &mut Lane, gc: &GasCell, air: Air, dt: f64, cg: Vec3) -> (f64, MassProps) {
+/// FGGasCell::Calculate up to its ballonets: temperature, pressure and manual valving.
+fn cell_first(l: &mut Lane, gc: &GasCell, air: Air, dt: f64) {
     let (s, e) = (&gc.slots, &gc.envelope);
     let (t0, p0) = (l.g(s.temp) as f64, l.g(s.pressure) as f64);
+    l.s(s.old_temp, t0 as f32);
+    l.s(s.old_pressure, p0 as f32);
     let mut c = l.g(s.contents) as f64;
     let bv: f64 = gc.ballonets.iter().map(|bl| l.g(bl.slots.volume) as f64).sum();
     let bheat: f64 = gc.ballonets.iter().map(|bl| l.g(bl.heat_flow) as f64).sum();
@@ -135,6 +137,16 @@ fn cell(l: &mut Lane, gc: &GasCell, air: Air, dt: f64, cg: Vec3) -> (f64, MassPr
     }
     l.s(s.temp, t as f32);
     l.s(s.pressure, p as f32);
+    l.s(s.contents, c as f32);
+}
+
+/// The rest of FGGasCell::Calculate: the ballonets, safety valving, volume and buoyancy;
+/// returns the buoyancy (lbs) and the cell's mass properties.
+fn cell_finish(l: &mut Lane, gc: &GasCell, air: Air, dt: f64, cg: Vec3) -> (f64, MassProps) {
+    let (s, e) = (&gc.slots, &gc.envelope);
+    let (t0, p0) = (l.g(s.old_temp) as f64, l.g(s.old_pressure) as f64);
+    let (t, p) = (l.g(s.temp) as f64, l.g(s.pressure) as f64);
+    let mut c = l.g(s.contents) as f64;
     let mut mp = MassProps::default();
     let mut bv = 0.0;
     for bl in &gc.ballonets {
@@ -157,19 +169,37 @@ fn cell(l: &mut Lane, gc: &GasCell, air: Air, dt: f64, cg: Vec3) -> (f64, MassPr
     (lift, own)
 }
 
-/// Runs FGBuoyantForces for one lane (after the external reactions, as in JSBSim); dt 0
-/// (an initial-condition pass or a trim) integrates nothing.
-pub fn buoyant_forces(l: &mut Lane, bu: &Buoyancy, dt: f32) {
-    let Some(tot) = bu.totals else { return };
+fn air(l: &Lane) -> Air {
     let (sin_lat, cos_lat) = (l.g(b::LAT0) + l.g(b::DLAT)).sin_cos();
     let g = crate::fdm::earth::gravity_ned(sin_lat, cos_lat, l.g(b::H_SL_FT)).1;
-    let air = Air { t: l.g(b::T_R) as f64, p: l.g(b::P_PSF) as f64, rho: l.g(b::RHO) as f64, g: g as f64 };
+    Air { t: l.g(b::T_R) as f64, p: l.g(b::P_PSF) as f64, rho: l.g(b::RHO) as f64, g: g as f64 }
+}
+
+/// The first half of FGBuoyantForces for one lane (after the external reactions, as in
+/// JSBSim): each cell's temperature, pressure and manual valving. The ballonets' functions
+/// run next, then [`buoyant_forces_finish`]. dt 0 (an initial-condition pass or a trim)
+/// integrates nothing.
+pub fn buoyant_forces_first(l: &mut Lane, bu: &Buoyancy, dt: f32) {
+    if bu.totals.is_none() {
+        return;
+    }
+    let air = air(l);
+    for gc in &bu.cells {
+        cell_first(l, gc, air, dt as f64);
+    }
+}
+
+/// The second half of FGBuoyantForces for one lane: the ballonets, the cells' volume and
+/// buoyancy, the force and moment built-ins and the gas totals.
+pub fn buoyant_forces_finish(l: &mut Lane, bu: &Buoyancy, dt: f32) {
+    let Some(tot) = bu.totals else { return };
+    let air = air(l);
     let cg = l.v3([b::CG_X, b::CG_Y, b::CG_Z]);
     let c = dcm_n2b(quat(l));
     let (mut f, mut mo) = (Vec3::ZERO, Vec3::ZERO);
     let mut mp = MassProps::default();
     for gc in &bu.cells {
-        let (lift, m) = cell(l, gc, air, dt as f64, cg);
+        let (lift, m) = cell_finish(l, gc, air, dt as f64, cg);
         mp.add(m);
         let fb = c * Vec3::new(0.0, 0.0, -(lift as f32));
         f += fb;

@@ -92,16 +92,16 @@ const AIRSHIP_RECORD: [&str; 8] = [
     "position/vrp-gc-latitude_deg",
 ];
 
-/// (property, tolerance) over 30 s. Measured (Submarine_Scout / ZLT-NT): |Δh| 0.12 / 0.05 ft,
-/// |Δθ| 0.013 / 0.021°, |ΔVc| 0.010 / 0.037 kt, |ΔT_gas| 0.034 / 0.025 °R (the first frame;
-/// 5e-3 after), |ΔV_gas| 4.3 / 11 ft³ (the first frame) of 66,000 / 294,000, ballonet
-/// |ΔV| 0.014 / 0.39 ft³ and |ΔT| 4.6e-3 / 6.7e-3 °R, |ΔVRP latitude| 1.2e-5 / 4.4e-5°.
+/// (property, tolerance) over 30 s. Measured (Submarine_Scout / ZLT-NT): |Δh| 0.079 / 0.051 ft,
+/// |Δθ| 0.018 / 0.021°, |ΔVc| 0.012 / 0.037 kt, |ΔT_gas| 3.0e-3 / 3.9e-3 °R, |ΔV_gas| 0.59 /
+/// 2.0 ft³ of 66,000 / 294,000, ballonet |ΔV| 7.8e-3 / 0.32 ft³ and |ΔT| 2.5e-3 / 5.8e-3 °R,
+/// |ΔVRP latitude| 1.2e-5 / 4.4e-5° (f32 degrees).
 const AIRSHIP_TOL: [(&str, f64); 8] = [
     ("position/h-sl-ft", 0.5),
     ("attitude/theta-deg", 0.1),
     ("velocities/vc-kts", 0.1),
-    ("buoyant_forces/gas-cell/temp-R", 0.1),
-    ("buoyant_forces/gas-cell/volume-ft3", 30.0),
+    ("buoyant_forces/gas-cell/temp-R", 0.02),
+    ("buoyant_forces/gas-cell/volume-ft3", 10.0),
     ("buoyant_forces/gas-cell/ballonet/volume-ft3", 2.0),
     ("buoyant_forces/gas-cell/ballonet/temp-R", 0.03),
     ("position/vrp-gc-latitude_deg", 1e-4),

@@ -261,7 +261,11 @@ pub fn run_frame(m: &Model, x: &mut [f32], w: usize, mode: Mode, seed: u32) {
     for_lanes(x, w, |l| {
         forces::aerodynamics(l, m);
         forces::external(l, m);
-        crate::fdm::buoyancy::buoyant_forces(l, &m.buoyancy, mode.dt);
+        crate::fdm::buoyancy::buoyant_forces_first(l, &m.buoyancy, mode.dt);
+    });
+    ops::run(&m.buoyancy.ballonet_fns, x, w, &ctx);
+    for_lanes(x, w, |l| {
+        crate::fdm::buoyancy::buoyant_forces_finish(l, &m.buoyancy, mode.dt);
         eom::accelerations(l);
         let bad = !(l.g(b::VN_DOT).is_finite() && l.g(b::VD_DOT).is_finite() && l.g(b::QIDOT).is_finite() && l.g(b::H_SL_FT).is_finite());
         if bad {

@@ -3,6 +3,7 @@
 //! its state, and the gas totals that the next frame's mass balance adds (FGMassBalance's
 //! `in.GasMass`, `in.GasMoment`, `in.GasInertia`).
 
+use super::ops::Op;
 use super::slot::Slot;
 
 /// An envelope's shape and valving (FGGasCell and FGBallonet alike).
@@ -66,6 +67,10 @@ pub struct EnvelopeSlots {
     pub valve_open: Slot,
     /// The ideal volume change of the last update (ft³), internal.
     pub dvolume: Slot,
+    /// Temperature (°R) and pressure (psf) before this frame's update, internal (kept
+    /// between the two halves of the update).
+    pub old_temp: Slot,
+    pub old_pressure: Slot,
     /// The sum of the `<heat>` functions (lbs·ft/s), written by aerodynamics-phase ops;
     /// None without heat functions.
     pub heat: Option<Slot>,
@@ -113,6 +118,8 @@ pub struct Buoyancy {
     pub cells: Vec<GasCell>,
     /// None when the aircraft has no gas cell.
     pub totals: Option<GasTotals>,
+    /// The ballonets' heat and blower functions, run between the two halves of the update.
+    pub ballonet_fns: Vec<Op>,
 }
 
 /// JSBSim's gas constant (lbs·ft/(mol·°R)).

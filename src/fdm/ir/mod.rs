@@ -131,7 +131,7 @@ impl Model {
             v.push(c.buoyancy);
             let envs = std::iter::once((&c.slots, None, None)).chain(c.ballonets.iter().map(|b| (&b.slots, Some(b.heat_flow), b.blower)));
             for (s, flow, blower) in envs {
-                v.extend([s.temp, s.pressure, s.volume, s.contents, s.valve_open, s.dvolume]);
+                v.extend([s.temp, s.pressure, s.volume, s.contents, s.valve_open, s.dvolume, s.old_temp, s.old_pressure]);
                 v.extend(s.heat.into_iter().chain(flow).chain(blower));
             }
         }

@@ -1,6 +1,8 @@
-//! The per-aircraft WGSL of FGBuoyantForces, `buoyant_forces(dt)`: each gas cell's and
-//! ballonet's update with its constants and slots inlined, the buoyancy force and moment
-//! built-ins and the gas totals. Twin of src/fdm/buoyancy.rs (computed here in f32).
+//! The per-aircraft WGSL of FGBuoyantForces, `buoyant_forces_first(dt)` (each cell's
+//! temperature, pressure and manual valving) and `buoyant_forces_finish(dt)` (its ballonets,
+//! volume and buoyancy, the force and moment built-ins and the gas totals), with constants
+//! and slots inlined; the ballonets' functions (`ballonet_ops`) run between them. Twin of
+//! src/fdm/buoyancy.rs (computed here in f32).
 
 use super::literals::lit;
 use super::Gen;
@@ -88,11 +90,13 @@ fn sum(slots: impl Iterator<Item = Slot>) -> String {
     }
 }
 
-fn cell(gc: &GasCell) -> String {
+/// The first half: temperature, pressure and manual valving (twin of `cell_first`).
+fn cell_first(gc: &GasCell) -> String {
     let (s, e) = (&gc.slots, &gc.envelope);
     let r = l(R_GAS);
-    let mut o = String::from("    {\n        var cm = 0.0; var cmo = vec3<f32>(0.0); var cj = Inertia6(vec3<f32>(0.0), vec3<f32>(0.0));\n");
+    let mut o = String::from("    {\n");
     let _ = writeln!(o, "        let t0 = g({}u); let p0 = g({}u); var c = g({}u);", s.temp, s.pressure, s.contents);
+    let _ = writeln!(o, "        put({}u, t0); put({}u, p0);", s.old_temp, s.old_pressure);
     let _ = writeln!(o, "        let bv0 = {};", sum(gc.ballonets.iter().map(|b| b.slots.volume)));
     let _ = writeln!(o, "        let bheat = {};", sum(gc.ballonets.iter().map(|b| b.heat_flow)));
     o.push_str("        var t = air_t;\n");
@@ -113,7 +117,18 @@ fn cell(gc: &GasCell) -> String {
             vc = l(e.valve_coefficient)
         );
     }
-    let _ = writeln!(o, "        put({}u, t); put({}u, p);\n        var bv = 0.0;", s.temp, s.pressure);
+    let _ = writeln!(o, "        put({}u, t); put({}u, p); put({}u, c);\n    }}", s.temp, s.pressure, s.contents);
+    o
+}
+
+/// The second half: the ballonets, safety valving, volume and buoyancy (twin of
+/// `cell_finish`).
+fn cell_finish(gc: &GasCell) -> String {
+    let (s, e) = (&gc.slots, &gc.envelope);
+    let r = l(R_GAS);
+    let mut o = String::from("    {\n        var cm = 0.0; var cmo = vec3<f32>(0.0); var cj = Inertia6(vec3<f32>(0.0), vec3<f32>(0.0));\n");
+    let _ = writeln!(o, "        let t0 = g({}u); let p0 = g({}u);", s.old_temp, s.old_pressure);
+    let _ = writeln!(o, "        let t = g({}u); let p = g({}u); var c = g({}u);\n        var bv = 0.0;", s.temp, s.pressure, s.contents);
     for b in &gc.ballonets {
         o.push_str(&ballonet(b));
     }
@@ -145,13 +160,22 @@ fn cell(gc: &GasCell) -> String {
 impl Gen<'_> {
     pub(super) fn buoyancy(&mut self) {
         let bu = &self.m.buoyancy;
-        let mut s = String::from("fn buoyant_forces(dt: f32) {\n");
+        let air = "    let air_t = g(B_T_R);\n    let air_p = g(B_P_PSF);\n    let air_rho = g(B_RHO);\n    let grav = gravity_ned(frame_sc.x, frame_sc.y, g(B_H_SL_FT)).mag;\n";
+        let mut s = String::from("fn buoyant_forces_first(dt: f32) {\n");
+        if bu.totals.is_some() {
+            s.push_str(air);
+            for gc in &bu.cells {
+                s.push_str(&cell_first(gc));
+            }
+        }
+        s.push_str("}\n\nfn buoyant_forces_finish(dt: f32) {\n");
         if let Some(tot) = bu.totals {
+            s.push_str(air);
             s.push_str(
-                "    let air_t = g(B_T_R);\n    let air_p = g(B_P_PSF);\n    let air_rho = g(B_RHO);\n    let grav = gravity_ned(frame_sc.x, frame_sc.y, g(B_H_SL_FT)).mag;\n    let cg = g3(B_CG_X, B_CG_Y, B_CG_Z);\n    var f = vec3<f32>(0.0);\n    var mo = vec3<f32>(0.0);\n    var gm = 0.0;\n    var gmo = vec3<f32>(0.0);\n    var gj = Inertia6(vec3<f32>(0.0), vec3<f32>(0.0));\n",
+                "    let cg = g3(B_CG_X, B_CG_Y, B_CG_Z);\n    var f = vec3<f32>(0.0);\n    var mo = vec3<f32>(0.0);\n    var gm = 0.0;\n    var gmo = vec3<f32>(0.0);\n    var gj = Inertia6(vec3<f32>(0.0), vec3<f32>(0.0));\n",
             );
             for gc in &bu.cells {
-                s.push_str(&cell(gc));
+                s.push_str(&cell_finish(gc));
                 s.push('\n');
             }
             s.push_str("    put(B_FBX_BUOY, f.x);\n    put(B_FBY_BUOY, f.y);\n    put(B_FBZ_BUOY, f.z);\n    put(B_L_BUOY, mo.x);\n    put(B_M_BUOY, mo.y);\n    put(B_N_BUOY, mo.z);\n");

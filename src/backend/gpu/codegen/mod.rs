@@ -181,6 +181,7 @@ pub fn generate(model: &Model, task: &TaskSpec, o: &KernelOptions) -> Result<Gen
     gen.ops_fn("fcs_ops", &model.fcs)?;
     gen.ops_fn("propulsion_ops", &model.propulsion_fns)?;
     gen.ops_fn("aero_ops", &model.aero_fns)?;
+    gen.ops_fn("ballonet_ops", &model.buoyancy.ballonet_fns)?;
     let assemble = |o: &KernelOptions| {
         let mut source = gen.out.clone();
         record_row(&mut source, o);

@@ -83,6 +83,8 @@ fn slots(bld: &mut Builder, base: &str, e: &EnvelopeAst, env: &Envelope, t: f64,
         contents: def("contents-mol", c),
         valve_open: def("valve_open", 0.0),
         dvolume: bld.internal("gas-dvolume-ft3", 0.0),
+        old_temp: bld.internal("gas-old-temp-R", 0.0),
+        old_pressure: bld.internal("gas-old-pressure-psf", 0.0),
         heat: (!e.heat.is_empty()).then(|| bld.internal("gas-heat-lbsftps", 0.0)),
     }
 }
@@ -139,7 +141,7 @@ pub(super) fn define_buoyancy(bld: &mut Builder, cells: &[GasCellAst]) -> Buoyan
         moment: [0, 1, 2].map(|_| bld.internal("gas-moment-lbsin", 0.0)),
         inertia: [0, 1, 2, 3, 4, 5].map(|_| bld.internal("gas-inertia-slugft2", 0.0)),
     };
-    Buoyancy { cells, totals: Some(totals) }
+    Buoyancy { cells, totals: Some(totals), ballonet_fns: Vec::new() }
 }
 
 fn sum_functions(bld: &mut Builder, fns: &[super::super::function::FunctionAst], out: Option<crate::fdm::ir::Slot>) {
@@ -155,11 +157,23 @@ fn sum_functions(bld: &mut Builder, fns: &[super::super::function::FunctionAst],
     bld.assign(out, v);
 }
 
-/// The ops that evaluate the heat and blower functions, to run after the external
-/// reactions' magnitudes.
-pub(super) fn lower_functions(bld: &mut Builder, asts: &[GasCellAst], bu: &Buoyancy) -> Vec<Op> {
+/// The ops that evaluate the cells' heat functions, to run after the external reactions'
+/// magnitudes (FGGasCell evaluates them before it updates).
+pub(super) fn lower_cell_functions(bld: &mut Builder, asts: &[GasCellAst], bu: &Buoyancy) -> Vec<Op> {
     for (a, c) in asts.iter().zip(&bu.cells) {
         sum_functions(bld, &a.envelope.heat, c.slots.heat);
+    }
+    std::mem::take(&mut bld.ops)
+}
+
+/// The ops that evaluate the ballonets' heat and blower functions, run between the cells'
+/// temperature and pressure update and their ballonets' (FGBallonet evaluates them in its
+/// Calculate, after its cell's new temperature): every function afresh, nothing shared with
+/// the aerodynamics phase.
+pub(super) fn lower_ballonet_functions(bld: &mut Builder, asts: &[GasCellAst], bu: &Buoyancy) -> Vec<Op> {
+    bld.memo.clear();
+    bld.cse.clear();
+    for (a, c) in asts.iter().zip(&bu.cells) {
         for (ba, b) in a.ballonets.iter().zip(&c.ballonets) {
             sum_functions(bld, &ba.envelope.heat, b.slots.heat);
             if let Some(f) = &ba.blower {

@@ -57,7 +57,9 @@ pub fn lower(parts: Parts, issues: &mut Vec<LoadIssue>) -> Model {
     let (engines, propulsion_ops) = propulsion::lower_engines(&mut bld, &parts, &engine_slots, &tanks);
     let (aero, mut aero_ops) = aero::lower_aero(&mut bld, &parts.aero);
     aero_ops.extend(external::lower_magnitudes(&mut bld, &parts.external, &external));
-    aero_ops.extend(buoyancy::lower_functions(&mut bld, &parts.gas_cells, &buoyancy));
+    aero_ops.extend(buoyancy::lower_cell_functions(&mut bld, &parts.gas_cells, &buoyancy));
+    let mut buoyancy = buoyancy;
+    buoyancy.ballonet_fns = buoyancy::lower_ballonet_functions(&mut bld, &parts.gas_cells, &buoyancy);
     let mass = mass::mass_balance(&mut bld, &parts, point_masses);
 
     issues.extend(bld.issues);
