@@ -172,6 +172,9 @@ fn derived() {
     put(B_LON_RAD, lon);
     put(B_LON_DEG, to_deg(lon));
     put(B_RADIUS_FT, gc.x);
+    let vrp_off = mul_t(c, structural_to_body(g3(B_VRP_X_IN, B_VRP_Y_IN, B_VRP_Z_IN), g3(B_CG_X, B_CG_Y, B_CG_Z)));
+    put(B_VRP_LAT_GC_DEG, to_deg(gc.y + vrp_off.x / gc.x));
+    put(B_VRP_LON_DEG, to_deg(lon + vrp_off.y / (gc.x * cos(gc.y))));
     put(B_SEA_LEVEL_RADIUS, rsl);
     put(B_H_SL_M, h * 0.3048);
     put(B_GEOD_ALT_FT, h);
@@ -184,14 +187,14 @@ fn derived() {
 
 fn accelerations() {
     let f = vec3<f32>(
-        g(B_FBX_AERO) + g(B_FBX_PROP) + g(B_FBX_EXT) + g(B_FBX_GEAR),
-        g(B_FBY_AERO) + g(B_FBY_PROP) + g(B_FBY_EXT) + g(B_FBY_GEAR),
-        g(B_FBZ_AERO) + g(B_FBZ_PROP) + g(B_FBZ_EXT) + g(B_FBZ_GEAR),
+        g(B_FBX_AERO) + g(B_FBX_PROP) + g(B_FBX_EXT) + g(B_FBX_GEAR) + g(B_FBX_BUOY),
+        g(B_FBY_AERO) + g(B_FBY_PROP) + g(B_FBY_EXT) + g(B_FBY_GEAR) + g(B_FBY_BUOY),
+        g(B_FBZ_AERO) + g(B_FBZ_PROP) + g(B_FBZ_EXT) + g(B_FBZ_GEAR) + g(B_FBZ_BUOY),
     );
     let m = vec3<f32>(
-        g(B_L_AERO) + g(B_L_PROP) + g(B_L_EXT) + g(B_L_GEAR),
-        g(B_M_AERO) + g(B_M_PROP) + g(B_M_EXT) + g(B_M_GEAR),
-        g(B_N_AERO) + g(B_N_PROP) + g(B_N_EXT) + g(B_N_GEAR),
+        g(B_L_AERO) + g(B_L_PROP) + g(B_L_EXT) + g(B_L_GEAR) + g(B_L_BUOY),
+        g(B_M_AERO) + g(B_M_PROP) + g(B_M_EXT) + g(B_M_GEAR) + g(B_M_BUOY),
+        g(B_N_AERO) + g(B_N_PROP) + g(B_N_EXT) + g(B_N_GEAR) + g(B_N_BUOY),
     );
     put(B_FBX_TOTAL, f.x);
     put(B_FBY_TOTAL, f.y);

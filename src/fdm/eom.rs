@@ -158,6 +158,12 @@ pub fn derived(l: &mut Lane) {
     l.s(b::LON_RAD, lon);
     l.s(b::LON_DEG, lon.to_degrees());
     l.s(b::RADIUS_FT, radius);
+    // The visual reference point: its offset from last frame's CG, turned to NED, moves the
+    // geocentric latitude by north / r and the longitude by east / (r cos φc).
+    let off = c.transpose()
+        * crate::fdm::mass::structural_to_body(l.v3([b::VRP_X_IN, b::VRP_Y_IN, b::VRP_Z_IN]), l.v3([b::CG_X, b::CG_Y, b::CG_Z]));
+    l.s(b::VRP_LAT_GC_DEG, (lat_gc + off.x / radius).to_degrees());
+    l.s(b::VRP_LON_DEG, (lon + off.y / (radius * lat_gc.cos())).to_degrees());
     l.s(b::SEA_LEVEL_RADIUS, rsl);
     l.s(b::H_SL_M, h * 0.3048);
     l.s(b::GEOD_ALT_FT, h);
@@ -174,11 +180,13 @@ pub fn accelerations(l: &mut Lane) {
     let f = l.v3([b::FBX_AERO, b::FBY_AERO, b::FBZ_AERO])
         + l.v3([b::FBX_PROP, b::FBY_PROP, b::FBZ_PROP])
         + l.v3([b::FBX_EXT, b::FBY_EXT, b::FBZ_EXT])
-        + l.v3([b::FBX_GEAR, b::FBY_GEAR, b::FBZ_GEAR]);
+        + l.v3([b::FBX_GEAR, b::FBY_GEAR, b::FBZ_GEAR])
+        + l.v3([b::FBX_BUOY, b::FBY_BUOY, b::FBZ_BUOY]);
     let m = l.v3([b::L_AERO, b::M_AERO, b::N_AERO])
         + l.v3([b::L_PROP, b::M_PROP, b::N_PROP])
         + l.v3([b::L_EXT, b::M_EXT, b::N_EXT])
-        + l.v3([b::L_GEAR, b::M_GEAR, b::N_GEAR]);
+        + l.v3([b::L_GEAR, b::M_GEAR, b::N_GEAR])
+        + l.v3([b::L_BUOY, b::M_BUOY, b::N_BUOY]);
     l.set_v3([b::FBX_TOTAL, b::FBY_TOTAL, b::FBZ_TOTAL], f);
     l.set_v3([b::L_TOTAL, b::M_TOTAL, b::N_TOTAL], m);
     let acc = f / l.g(b::MASS);

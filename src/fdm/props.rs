@@ -122,6 +122,12 @@ builtins! {
     LAT_GC_DEG = "position/lat-gc-deg", 0.0, Computed;
     LON_RAD = "position/long-gc-rad", 0.0, Computed;
     LON_DEG = "position/long-gc-deg", 0.0, Computed;
+    // --- the visual reference point (FGAircraft's metrics, FGPropagate's VRP location) ---
+    VRP_X_IN = "metrics/visualrefpoint-x-in", 0.0, Computed;
+    VRP_Y_IN = "metrics/visualrefpoint-y-in", 0.0, Computed;
+    VRP_Z_IN = "metrics/visualrefpoint-z-in", 0.0, Computed;
+    VRP_LAT_GC_DEG = "position/vrp-gc-latitude_deg", 0.0, Computed;
+    VRP_LON_DEG = "position/vrp-longitude_deg", 0.0, Computed;
     RADIUS_FT = "position/radius-to-vehicle-ft", 0.0, Computed;
     SEA_LEVEL_RADIUS = "inertial/sea-level-radius_ft", 0.0, Computed;
     VG = "velocities/vg-fps", 0.0, Computed;
@@ -272,6 +278,9 @@ builtins! {
     FBX_GEAR = "forces/fbx-gear-lbs", 0.0, Computed;
     FBY_GEAR = "forces/fby-gear-lbs", 0.0, Computed;
     FBZ_GEAR = "forces/fbz-gear-lbs", 0.0, Computed;
+    FBX_BUOY = "forces/fbx-buoyancy-lbs", 0.0, Computed;
+    FBY_BUOY = "forces/fby-buoyancy-lbs", 0.0, Computed;
+    FBZ_BUOY = "forces/fbz-buoyancy-lbs", 0.0, Computed;
     FBX_TOTAL = "forces/fbx-total-lbs", 0.0, Computed;
     FBY_TOTAL = "forces/fby-total-lbs", 0.0, Computed;
     FBZ_TOTAL = "forces/fbz-total-lbs", 0.0, Computed;
@@ -287,6 +296,9 @@ builtins! {
     L_GEAR = "moments/l-gear-lbsft", 0.0, Computed;
     M_GEAR = "moments/m-gear-lbsft", 0.0, Computed;
     N_GEAR = "moments/n-gear-lbsft", 0.0, Computed;
+    L_BUOY = "moments/l-buoyancy-lbsft", 0.0, Computed;
+    M_BUOY = "moments/m-buoyancy-lbsft", 0.0, Computed;
+    N_BUOY = "moments/n-buoyancy-lbsft", 0.0, Computed;
     L_TOTAL = "moments/l-total-lbsft", 0.0, Computed;
     M_TOTAL = "moments/m-total-lbsft", 0.0, Computed;
     N_TOTAL = "moments/n-total-lbsft", 0.0, Computed;

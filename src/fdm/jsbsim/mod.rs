@@ -11,6 +11,7 @@
 //! refused by name before it is opened.
 
 pub(crate) mod aircraft;
+pub(crate) mod buoyancy;
 pub mod embedded;
 pub(crate) mod engine_files;
 pub(crate) mod external;
@@ -36,6 +37,7 @@ pub struct Parts {
     pub mass: aircraft::MassAst,
     pub contacts: Vec<(String, bool)>,
     pub external: Vec<external::ExternalAst>,
+    pub gas_cells: Vec<buoyancy::GasCellAst>,
     pub declared: Vec<fcs::Declared>,
     pub engines: Vec<aircraft::EngineAst>,
     pub tanks: Vec<aircraft::TankAst>,
@@ -101,6 +103,7 @@ pub fn read_parts(file: &Path, root: Option<&Path>, issues: &mut Vec<LoadIssue>)
         "mass_balance",
         "ground_reactions",
         "external_reactions",
+        "buoyant_forces",
         "propulsion",
         "system",
         "autopilot",
@@ -134,7 +137,7 @@ pub fn read_parts(file: &Path, root: Option<&Path>, issues: &mut Vec<LoadIssue>)
     }
     for e in find("mass_balance") {
         if let Some(f) = e.attribute("file") {
-            if let Some(path) = confine.check(&mut c, e, f, dir.join(f)) {
+            if let Some(path) = confine.check(&mut c, e, f, section_file(&dir, f)) {
                 with_file(&path, &mut parts, c.issues, |c, n, p| p.mass = aircraft::parse_mass(c, n));
             }
         } else {
@@ -170,6 +173,21 @@ pub fn read_parts(file: &Path, root: Option<&Path>, issues: &mut Vec<LoadIssue>)
             None => read(&mut c, e, &mut parts),
         }
     }
+    for e in find("buoyant_forces") {
+        let read = |c: &mut Ctx, n: roxmltree::Node, p: &mut Parts| {
+            let (cells, decl) = buoyancy::parse_buoyant_forces(c, n);
+            p.gas_cells = cells;
+            p.declared.extend(decl);
+        };
+        match e.attribute("file") {
+            Some(f) => {
+                if let Some(path) = confine.check(&mut c, e, f, section_file(&dir, f)) {
+                    with_file(&path, &mut parts, c.issues, read);
+                }
+            }
+            None => read(&mut c, e, &mut parts),
+        }
+    }
     for e in find("propulsion") {
         match e.attribute("file") {
             Some(f) => {
@@ -187,7 +205,7 @@ pub fn read_parts(file: &Path, root: Option<&Path>, issues: &mut Vec<LoadIssue>)
     }
     for e in find("aerodynamics") {
         if let Some(f) = e.attribute("file") {
-            if let Some(path) = confine.check(&mut c, e, f, dir.join(f)) {
+            if let Some(path) = confine.check(&mut c, e, f, section_file(&dir, f)) {
                 with_file(&path, &mut parts, c.issues, |c, n, p| p.aero = aircraft::parse_aero(c, n));
             }
         } else {
