@@ -59,13 +59,13 @@ fn missing_engine_file_is_named() {
 #[test]
 fn every_unsupported_element_is_listed_at_once() {
     let file = toy_copy("unsupported", |t| {
-        t.replace("<ground_reactions>", "<buoyant_forces/>\n <ground_reactions>")
+        t.replace("<ground_reactions>", "<tether_forces/>\n <ground_reactions>")
             .replace("<axis name=\"SIDE\">", "<axis name=\"SIDE\">\n   <frobnicate/>")
             .replace("<product> <property>aero/qbar-psf</property> <property>metrics/Sw-sqft</property> <property>aero/beta-rad</property> <value>-0.8</value> </product>", "<gamma_fn> <value>1</value> </gamma_fn>")
     });
     check_fails(
         &file,
-        &["3 problem(s)", "unsupported section <buoyant_forces>", "toy.xml:", "<frobnicate>", "unsupported function operation <gamma_fn>"],
+        &["3 problem(s)", "unsupported section <tether_forces>", "toy.xml:", "<frobnicate>", "unsupported function operation <gamma_fn>"],
     );
 }
 

@@ -241,13 +241,19 @@ fn with_file(path: &Path, parts: &mut Parts, issues: &mut Vec<LoadIssue>, f: imp
     f(&mut c, doc.root_element(), parts);
 }
 
-/// Finds `name`.xml in the first directory that has it (a file or anything else there, which
-/// [`Confine::check`] and [`XmlFile::read`] then judge).
-/// A section's `file` in the aircraft's directory (`.xml` added when absent).
+/// A section's `file`: in the aircraft's directory (`.xml` added when absent), or as given
+/// when absolute.
 fn section_file(dir: &Path, name: &str) -> PathBuf {
+    // JSBSim's FGModelLoader: a relative name is looked up in the aircraft's directory with
+    // `.xml` added when it has no such extension; an absolute one is read as given.
+    if Path::new(name).is_absolute() {
+        return PathBuf::from(name);
+    }
     dir.join(if name.ends_with(".xml") { name.to_string() } else { format!("{name}.xml") })
 }
 
+/// Finds `name`.xml in the first directory that has it (a file or anything else there, which
+/// [`Confine::check`] and [`XmlFile::read`] then judge).
 fn find_file(name: &str, dirs: &[PathBuf]) -> Option<PathBuf> {
     let file = if name.ends_with(".xml") { name.to_string() } else { format!("{name}.xml") };
     dirs.iter().map(|d| d.join(&file)).find(|p| p.exists())
