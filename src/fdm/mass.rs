@@ -64,6 +64,16 @@ pub fn tank_own_inertia(law: TankInertia, contents: f32) -> Vec3 {
     }
 }
 
+/// FGTank::Drain: takes `used` lbs, leaving at least the unusable fuel.
+pub fn drain(l: &mut Lane, tank: &Tank, used: f32) {
+    let now = l.g(tank.contents);
+    if now - used >= tank.unusable {
+        l.s(tank.contents, now - used);
+    } else if now > tank.unusable {
+        l.s(tank.contents, tank.unusable);
+    }
+}
+
 /// Runs MassBalance for one lane.
 pub fn mass_balance(l: &mut Lane, mb: &MassBalance, tanks: &[Tank], gas: Option<GasTotals>) {
     let f = |v: [f64; 3]| Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32);

@@ -75,7 +75,7 @@ fn external_flows(l: &mut Lane, m: &Model, dt: f32) {
     for t in &m.tanks {
         let flow = l.g(t.external_flow);
         if flow < 0.0 {
-            rocket::drain(l, t, -flow * dt);
+            crate::fdm::mass::drain(l, t, -flow * dt);
         } else if flow > 0.0 {
             l.s(t.contents, (l.g(t.contents) + flow * dt).min(t.capacity));
         }
@@ -133,9 +133,7 @@ fn consume_fuel(l: &mut Lane, m: &Model, e: &crate::fdm::ir::Engine, dt: f32) {
     let burn = ff * dt;
     for &t in &e.feeds {
         if feeds(l, t) {
-            let tank = &m.tanks[t as usize];
-            let now = l.g(tank.contents);
-            l.s(tank.contents, (now - burn / n).max(tank.unusable.min(now)).max(0.0));
+            crate::fdm::mass::drain(l, &m.tanks[t as usize], burn / n);
         }
     }
     l.s(s.fuel_used, l.g(s.fuel_used) + burn);

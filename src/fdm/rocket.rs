@@ -108,17 +108,7 @@ pub fn consume_propellant(l: &mut Lane, m: &Model, e: &Engine, r: &Rocket, dt: f
         let picked: Vec<u32> = e.feeds.iter().copied().filter(|&t| feeds(l, t)).collect();
         let n = picked.len() as f32;
         for t in picked {
-            drain(l, &m.tanks[t as usize], amount / n);
+            crate::fdm::mass::drain(l, &m.tanks[t as usize], amount / n);
         }
-    }
-}
-
-/// FGTank::Drain: takes `used` lbs, leaving at least the unusable fuel.
-pub fn drain(l: &mut Lane, tank: &crate::fdm::ir::Tank, used: f32) {
-    let now = l.g(tank.contents);
-    if now - used >= tank.unusable {
-        l.s(tank.contents, now - used);
-    } else if now > tank.unusable {
-        l.s(tank.contents, tank.unusable);
     }
 }

@@ -119,84 +119,40 @@ pub fn read_parts(file: &Path, root: Option<&Path>, issues: &mut Vec<LoadIssue>)
         }
     }
     let find = |tag: &str| xml::elements(top).filter(move |e| e.tag_name().name() == tag).collect::<Vec<_>>();
-    // JSBSim reads the sections in this fixed order, whatever their order in the file.
-    // A section may live in its own file (`<metrics file="Metrics.xml"/>`), as FGFDMExec
-    // reads it: the file's root element stands for the section.
+    // JSBSim reads the sections in this fixed order, whatever their order in the file; each
+    // may live in its own file (`read_section`).
     for e in find("metrics") {
-        match e.attribute("file") {
-            Some(f) => {
-                if let Some(path) = confine.check(&mut c, e, f, section_file(&dir, f)) {
-                    with_file(&path, &mut parts, c.issues, |c, n, p| p.metrics = Some(aircraft::parse_metrics(c, n)));
-                }
-            }
-            None => parts.metrics = Some(aircraft::parse_metrics(&mut c, e)),
-        }
+        read_section(&mut c, e, &dir, &confine, &mut parts, |c, n, p| p.metrics = Some(aircraft::parse_metrics(c, n)));
     }
     if parts.metrics.is_none() {
         c.err(top, "no <metrics> section");
     }
     for e in find("mass_balance") {
-        if let Some(f) = e.attribute("file") {
-            if let Some(path) = confine.check(&mut c, e, f, section_file(&dir, f)) {
-                with_file(&path, &mut parts, c.issues, |c, n, p| p.mass = aircraft::parse_mass(c, n));
-            }
-        } else {
-            parts.mass = aircraft::parse_mass(&mut c, e);
-        }
+        read_section(&mut c, e, &dir, &confine, &mut parts, |c, n, p| p.mass = aircraft::parse_mass(c, n));
     }
     for e in find("ground_reactions") {
-        match e.attribute("file") {
-            Some(f) => {
-                if let Some(path) = confine.check(&mut c, e, f, section_file(&dir, f)) {
-                    with_file(&path, &mut parts, c.issues, |_, n, p| p.contacts = aircraft::parse_contacts(n));
-                }
-            }
-            None => parts.contacts = aircraft::parse_contacts(e),
-        }
+        read_section(&mut c, e, &dir, &confine, &mut parts, |_, n, p| p.contacts = aircraft::parse_contacts(n));
         parts.notes.push(format!(
             "ground_reactions: {} contact(s) read and not simulated (flight is airborne only; reaching the ground is a crash)",
             parts.contacts.len()
         ));
     }
     for e in find("external_reactions") {
-        let read = |c: &mut Ctx, n: roxmltree::Node, p: &mut Parts| {
+        read_section(&mut c, e, &dir, &confine, &mut parts, |c, n, p| {
             let (ext, decl) = external::parse_external(c, n);
             p.external = ext;
             p.declared.extend(decl);
-        };
-        match e.attribute("file") {
-            Some(f) => {
-                if let Some(path) = confine.check(&mut c, e, f, section_file(&dir, f)) {
-                    with_file(&path, &mut parts, c.issues, read);
-                }
-            }
-            None => read(&mut c, e, &mut parts),
-        }
+        });
     }
     for e in find("buoyant_forces") {
-        let read = |c: &mut Ctx, n: roxmltree::Node, p: &mut Parts| {
+        read_section(&mut c, e, &dir, &confine, &mut parts, |c, n, p| {
             let (cells, decl) = buoyancy::parse_buoyant_forces(c, n);
             p.gas_cells = cells;
             p.declared.extend(decl);
-        };
-        match e.attribute("file") {
-            Some(f) => {
-                if let Some(path) = confine.check(&mut c, e, f, section_file(&dir, f)) {
-                    with_file(&path, &mut parts, c.issues, read);
-                }
-            }
-            None => read(&mut c, e, &mut parts),
-        }
+        });
     }
     for e in find("propulsion") {
-        match e.attribute("file") {
-            Some(f) => {
-                if let Some(path) = confine.check(&mut c, e, f, section_file(&dir, f)) {
-                    with_file(&path, &mut parts, c.issues, |c, n, p| read_propulsion(c, n, &dir, root, &confine, p));
-                }
-            }
-            None => read_propulsion(&mut c, e, &dir, root, &confine, &mut parts),
-        }
+        read_section(&mut c, e, &dir, &confine, &mut parts, |c, n, p| read_propulsion(c, n, &dir, root, &confine, p));
     }
     for tag in ["system", "autopilot", "flight_control"] {
         for e in find(tag) {
@@ -204,13 +160,7 @@ pub fn read_parts(file: &Path, root: Option<&Path>, issues: &mut Vec<LoadIssue>)
         }
     }
     for e in find("aerodynamics") {
-        if let Some(f) = e.attribute("file") {
-            if let Some(path) = confine.check(&mut c, e, f, section_file(&dir, f)) {
-                with_file(&path, &mut parts, c.issues, |c, n, p| p.aero = aircraft::parse_aero(c, n));
-            }
-        } else {
-            parts.aero = aircraft::parse_aero(&mut c, e);
-        }
+        read_section(&mut c, e, &dir, &confine, &mut parts, |c, n, p| p.aero = aircraft::parse_aero(c, n));
     }
     for tag in ["input", "output"] {
         if !find(tag).is_empty() {
@@ -239,6 +189,26 @@ fn with_file(path: &Path, parts: &mut Parts, issues: &mut Vec<LoadIssue>, f: imp
     parts.files.push(path.to_path_buf());
     let mut c = Ctx { file: path, lines: &file.line_starts, issues };
     f(&mut c, doc.root_element(), parts);
+}
+
+/// Reads a section in place, or from its own file when it names one (`<metrics
+/// file="Metrics.xml"/>`), as FGFDMExec does: the file's root element stands for the section.
+fn read_section(
+    c: &mut Ctx,
+    e: roxmltree::Node,
+    dir: &Path,
+    confine: &Confine,
+    parts: &mut Parts,
+    read: impl FnOnce(&mut Ctx, roxmltree::Node, &mut Parts),
+) {
+    match e.attribute("file") {
+        Some(f) => {
+            if let Some(path) = confine.check(c, e, f, section_file(dir, f)) {
+                with_file(&path, parts, c.issues, read);
+            }
+        }
+        None => read(c, e, parts),
+    }
 }
 
 /// A section's `file`: in the aircraft's directory (`.xml` added when absent), or as given

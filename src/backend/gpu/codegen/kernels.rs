@@ -192,13 +192,11 @@ impl Gen<'_> {
             for t in &feeds {
                 let _ = writeln!(
                     s,
-                    "    if {}u == best && g({}u) > {} {{ let now = g({}u); put({}u, max(max(now - burn / n, min({}, now)), 0.0)); }}",
+                    "    if {}u == best && g({}u) > {} {}",
                     t.priority,
                     t.contents,
                     lit(t.unusable),
-                    t.contents,
-                    t.contents,
-                    lit(t.unusable)
+                    super::rockets::drain(t, "burn / n")
                 );
             }
             let _ = writeln!(s, "    put({}u, g({}u) + burn);\n}}\n", sl.fuel_used, sl.fuel_used);
@@ -246,10 +244,11 @@ impl Gen<'_> {
         }
         // FGTank::Calculate's external flow (propulsion.rs `external_flows`), after the engines.
         for t in &m.tanks {
-            let (c, x, u, cap) = (t.contents, t.external_flow, lit(t.unusable), lit(t.capacity));
+            let (c, x, cap) = (t.contents, t.external_flow, lit(t.capacity));
             let _ = writeln!(
                 s,
-                "    if !trim && dt > 0.0 {{ let flow = g({x}u); if flow < 0.0 {{ let now = g({c}u); let used = -flow * dt; if now - used >= {u} {{ put({c}u, now - used); }} else if now > {u} {{ put({c}u, {u}); }} }} else if flow > 0.0 {{ put({c}u, min(g({c}u) + flow * dt, {cap})); }} }}"
+                "    if !trim && dt > 0.0 {{ let flow = g({x}u); if flow < 0.0 {} else if flow > 0.0 {{ put({c}u, min(g({c}u) + flow * dt, {cap})); }} }}",
+                super::rockets::drain(t, "-flow * dt")
             );
         }
         s.push_str("    put(B_FBX_PROP, f.x);\n    put(B_FBY_PROP, f.y);\n    put(B_FBZ_PROP, f.z);\n    put(B_L_PROP, mo.x);\n    put(B_M_PROP, mo.y);\n    put(B_N_PROP, mo.z);\n}\n\n");

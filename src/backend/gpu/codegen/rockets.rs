@@ -7,8 +7,9 @@ use super::Gen;
 use crate::fdm::ir::{Engine, Model, Rocket, Tank};
 use std::fmt::Write;
 
-/// `{ ... }` taking `amount` (a WGSL expression) from `tank`, as FGTank::Drain.
-fn drain(t: &Tank, amount: &str) -> String {
+/// `{ ... }` taking `amount` (a WGSL expression) from `tank`, as FGTank::Drain (twin of
+/// `fdm::mass::drain`; every tank draw of the generated kernels uses it).
+pub(super) fn drain(t: &Tank, amount: &str) -> String {
     let (c, u) = (t.contents, lit(t.unusable));
     format!(
         "{{ let now = g({c}u); let x = {amount}; if now - x >= {u} {{ put({c}u, now - x); }} else if now > {u} {{ put({c}u, {u}); }} }}"
