@@ -296,6 +296,13 @@ OVERRIDES = {
              "level flight is out of reach at any condition (a grid of 5,000-20,000 ft by Mach "
              "0.25-0.5, gear up, fails); the turboprop cruise with gear up as a descent at the "
              "angle the trim's 88 lbf of throttle authority can balance, α 0.53°, throttle 0.68"),
+    "p51d": ({"altitude_ft": 4000.0, "vc_kts": 130.0, "gamma_deg": -4.3789},
+             "its throttle is an autothrottle manifold-pressure hold driven by FlightGear's lever "
+             "(/controls/engines/engine/throttle, Systems/propulsion.xml), not by "
+             "fcs/throttle-cmd-norm, so the trim's throttle has no authority, and after "
+             "propulsion/set-running the Merlin stays at 0 rpm: a power-off glide at 130 kt CAS "
+             "at the angle where drag balances gravity (solved from JSBSim's accelerations, as "
+             "for the gliders), α 4.27°, pitch trim -0.59"),
     "B17": ({"altitude_ft": 3500.0, "vc_kts": 120.0, "init_props": GEAR_UP},
             "propulsion/set-running sets full-rich mixture, at which the R-1820s make ≈ 530 of "
             "their 1,200 hp (≈ 140 hp at 10,000 ft), so the B-17's 150-160 kt cruise is out of "
