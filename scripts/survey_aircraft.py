@@ -349,7 +349,8 @@ OVERRIDES = {
     "Pterosaur": ({"altitude_ft": 1000.0, "vc_kts": 25.0},
                   "an animal (an electric 'engine' with a direct thruster), flying at tens of knots"),
     "F450": ({"altitude_ft": 1000.0, "vc_kts": 20.0},
-             "a small quadcopter (no <engine>; external forces), not a glider"),
+             "a small quadcopter (four brushless DC motors driving propellers, in Propulsion.xml): "
+             "a slow hover-like cruise, not the propeller rule's 98 kt"),
 }
 
 # Host properties: properties an aircraft reads that FlightGear provides and nothing in the

@@ -120,8 +120,7 @@ pub fn external(l: &mut Lane, m: &Model) {
             };
             match x.kind {
                 ExternalKind::Force => {
-                    let loc = x.location;
-                    let r = structural_to_body(Vec3::new(loc[0] as f32, loc[1] as f32, loc[2] as f32), cg);
+                    let r = structural_to_body(l.v3(x.location), cg);
                     f += vb;
                     mo += r.cross(vb);
                 }

@@ -58,7 +58,11 @@ pub fn propulsion(l: &mut Lane, m: &Model, dt: f32, trim: bool, steady: bool) {
         };
         f += fe;
         mo += me;
-        if !trim && dt > 0.0 {
+        // FGPropulsion::ConsumeFuel runs in every frame but a trim evaluation's (JSBSim skips
+        // it under trim status), run_ic's included: there it draws nothing (dt 0) but sets
+        // the engine's starved flag, which the steady-state march of propulsion/set-running
+        // then reads (an aircraft whose feed tanks start empty starts with its engines out).
+        if !steady {
             consume_fuel(l, m, e, dt);
         }
     }

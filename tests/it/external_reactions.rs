@@ -78,7 +78,6 @@ fn ball_under_an_inertial_rocket_matches_jsbsim_golden() {
 }
 
 /// The toy with external reactions of every new kind and a 4-D table read by one of them.
-#[cfg(feature = "gpu")]
 fn toy_with_external(dir: &std::path::Path) -> PathBuf {
     const EXTERNAL: &str = r#" <external_reactions>
   <property value="150">test/moment-lbsft</property>
@@ -142,7 +141,7 @@ fn external_reactions_and_4d_tables_on_the_gpu_match_the_cpu() {
     let dir = std::env::temp_dir().join(format!("ftma-ext-gpu-{}", std::process::id()));
     let file = toy_with_external(&dir);
     let ic = AircraftIc {
-        init_prop: vec!["external_reactions/plain/magnitude-lbsft=300".into()],
+        init_prop: vec!["external_reactions/plain/magnitude-lbsft=300".into(), "external_reactions/drag-chute/location-x-in=150".into()],
         ..aircraft_ic(file.to_str().unwrap(), 8000.0, 0.6)
     };
     let (one, _) = ftma::commands::aircraft_start::start(&ic, TrimChoice::None).unwrap();
@@ -205,4 +204,69 @@ fn external_reactions_and_4d_tables_on_the_gpu_match_the_cpu() {
     // fbx of the INERTIAL force), the rotational accelerations within gpu_parity's 1e-3.
     let tol = |name: &str| if name.ends_with("dot") { 1e-3 } else { 1e-4 };
     assert!(checks.iter().zip(&worst).all(|((n, _, _), w)| *w < tol(n)), "{report:?}");
+}
+
+/// A force's location is JSBSim's `external_reactions/NAME/location-x-in`, `-y-in`, `-z-in`:
+/// set before the start (here the toy's drag chute moved from 200/0/10 in to 150/30/-20 in,
+/// the push from 110/5/-3 in to 110/40/-3 in), the external moments follow it in ftma as in
+/// JSBSim 1.3.3 (`scripts/jsbsim_oracle.py fly`), flown untrimmed for 1 s from 8,000 ft /
+/// Mach 0.6. Tolerance: 1e-4 of each column's largest magnitude (at least 1e-3), f32
+/// against f64 over 120 frames.
+#[test]
+fn a_force_location_property_moves_its_moment_as_in_jsbsim() {
+    let Some(py) = python_or_skip("a_force_location_property_moves_its_moment_as_in_jsbsim") else { return };
+    if jsbsim_root_or_skip("a_force_location_property_moves_its_moment_as_in_jsbsim").is_none() {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("ftma-ext-loc-{}", std::process::id()));
+    let file = toy_with_external(&dir);
+    let record = "moments/l-external-lbsft,moments/m-external-lbsft,moments/n-external-lbsft,forces/fbx-external-lbs,external_reactions/drag-chute/location-y-in";
+    let props = [
+        "external_reactions/plain/magnitude-lbsft=300",
+        "external_reactions/drag-chute/location-x-in=150",
+        "external_reactions/drag-chute/location-y-in=30",
+        "external_reactions/drag-chute/location-z-in=-20",
+        "external_reactions/push/location-y-in=40",
+    ];
+    let oracle = repo().join("scripts/jsbsim_oracle.py");
+    let fly = |program: &[&str], out: &str| {
+        let out = dir.join(out);
+        let mut cmd = std::process::Command::new(program[0]);
+        cmd.args(&program[1..]).args([
+            "fly",
+            "--aircraft",
+            file.to_str().unwrap(),
+            "--altitude-ft",
+            "8000",
+            "--mach",
+            "0.6",
+            "--trim",
+            "none",
+        ]);
+        for p in props {
+            cmd.args(["--init-prop", p]);
+        }
+        let o = cmd.args(["--duration", "1", "--record", record, "--every", "12", "--out", out.to_str().unwrap()]).output().unwrap();
+        assert!(o.status.success(), "{program:?}: {}", String::from_utf8_lossy(&o.stderr));
+        read_csv(&out)
+    };
+    let (hf, f) = fly(&[env!("CARGO_BIN_EXE_ftma")], "ftma.csv");
+    let (hj, j) = fly(&[&py, oracle.to_str().unwrap()], "jsbsim.csv");
+    assert_eq!(hf, hj);
+    assert_eq!(f.len(), j.len(), "row counts");
+    assert!(f.iter().all(|r| r[5] == 30.0), "location-y-in reads back 30");
+    let mut bad = vec![];
+    let mut report = vec![];
+    for (k, name) in hf.iter().enumerate().skip(1) {
+        let scale = j.iter().map(|r| r[k].abs()).fold(0.0, f64::max);
+        let tol = (1e-4 * scale).max(1e-3);
+        let m = f.iter().zip(&j).map(|(a, b)| (a[k] - b[k]).abs()).fold(0.0, f64::max);
+        report.push(format!("{name} {m:.2e} (of {scale:.1})"));
+        if m > tol {
+            bad.push(format!("{name} differs by {m} (tolerance {tol})"));
+        }
+    }
+    eprintln!("external location, 1 s max |Δ|: {}", report.join(", "));
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(bad.is_empty(), "{bad:#?}");
 }

@@ -223,8 +223,10 @@ pub struct ExternalForce {
     pub name: String,
     pub kind: ExternalKind,
     pub frame: Frame,
-    /// Location, structural frame (in); zero for a moment.
-    pub location: [f64; 3],
+    /// Location slots, structural frame (in): a force's `external_reactions/NAME/location-x-in`,
+    /// `-y-in`, `-z-in` (read and written at run time, as in JSBSim), starting at the file's
+    /// `<location>`; a moment's are internal and zero (it acts about the CG).
+    pub location: [Slot; 3],
     /// Direction slots, used as they are (JSBSim normalises the file's direction once, at
     /// load; a value written later is taken unnormalised).
     pub direction: [Slot; 3],

@@ -155,7 +155,8 @@ impl Gen<'_> {
             let _ = writeln!(s, "    ctl_step({}u, d, 0.0, 1.0);", e.slots.throttle_cmd);
         }
         s.push_str("}\n\n");
-        // Fuel drawn from the feed tanks (propulsion.rs `consume_fuel`).
+        // Fuel drawn from the feed tanks (propulsion.rs `consume_fuel`), in every pass: the GPU
+        // runs no trim, and its dt-0 pass (run_ic's) draws nothing but sets the starved flag.
         for (k, e) in m.engines.iter().enumerate() {
             if let EngineKind::Rocket(r) = &e.kind {
                 s.push_str(&Self::consume_propellant(k, m, e, r));
@@ -207,14 +208,14 @@ impl Gen<'_> {
             let sl = &e.slots;
             if e.thruster.propeller.is_some() {
                 let power = if e.turbine().is_some() { format!("turbine(ENGINE_{k}, dt, trim)") } else { "0.0".to_string() };
-                let _ = writeln!(s, "    {{ let pf = prop_drive_{k}(dt, {power}); f += pf.f; mo += pf.m; if !trim && dt > 0.0 {{ consume_fuel_{k}(dt); }} }}");
+                let _ = writeln!(s, "    {{ let pf = prop_drive_{k}(dt, {power}); f += pf.f; mo += pf.m; consume_fuel_{k}(dt); }}");
                 drives.push_str(&self.prop_drive(k, e));
                 continue;
             }
             let (thrust, consume) = match &e.kind {
                 EngineKind::Rocket(r) => {
                     drives.push_str(&self.rocket(k, e, r));
-                    (format!("rocket_{k}(dt, trim)"), format!("consume_propellant_{k}(dt)"))
+                    (format!("rocket_{k}(dt, trim)"), format!("if !trim && dt > 0.0 {{ consume_propellant_{k}(dt); }}"))
                 }
                 EngineKind::Electric(el) => {
                     let hp = el.power_watts / crate::fdm::prop_drive::WATTS_PER_HP;
@@ -233,7 +234,7 @@ impl Gen<'_> {
             };
             let _ = writeln!(
                 s,
-                "    {{ let thrust = {thrust} * cos(g({}u)); let sp = sin(g({}u)); let cp = cos(g({}u)); let sy = sin(g({}u)); let cy = cos(g({}u)); let fe = vec3<f32>(thrust * cp * cy, thrust * cp * sy, -thrust * sp); let r = structural_to_body({}, cg); let me = crossv(r, fe); f += fe; mo += me; if !trim && dt > 0.0 {{ {consume}; }} }}",
+                "    {{ let thrust = {thrust} * cos(g({}u)); let sp = sin(g({}u)); let cp = cos(g({}u)); let sy = sin(g({}u)); let cy = cos(g({}u)); let fe = vec3<f32>(thrust * cp * cy, thrust * cp * sy, -thrust * sp); let r = structural_to_body({}, cg); let me = crossv(r, fe); f += fe; mo += me; {consume}; }}",
                 sl.reverser_angle,
                 sl.pitch_angle,
                 sl.pitch_angle,
@@ -334,7 +335,8 @@ impl Gen<'_> {
                 };
                 let apply = match x.kind {
                     ExternalKind::Force => {
-                        format!("let r = structural_to_body({}, cg); f += vb; mo += crossv(r, vb);", Self::v3(x.location))
+                        let [lx, ly, lz] = x.location;
+                        format!("let r = structural_to_body(g3({lx}u, {ly}u, {lz}u), cg); f += vb; mo += crossv(r, vb);")
                     }
                     ExternalKind::Moment => "mo += vb;".to_string(),
                 };

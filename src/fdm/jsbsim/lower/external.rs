@@ -3,7 +3,8 @@
 //!
 //! A property magnitude is `external_reactions/NAME/magnitude` (a force, lbs) or
 //! `NAME/magnitude-lbsft` (a moment, lbs·ft); the direction is `NAME/x`, `y`, `z` (a force)
-//! or `NAME/l`, `m`, `n` (a moment), starting at the file's normalised direction. A function
+//! or `NAME/l`, `m`, `n` (a moment), starting at the file's normalised direction; a force's
+//! location is `NAME/location-x-in`, `-y-in`, `-z-in` (structural, in). A function
 //! magnitude creates no magnitude property (as in JSBSim) unless the function is named; it is
 //! evaluated after the aerodynamic functions, where JSBSim's ExternalReactions runs (after
 //! Aerodynamics): only a function reading the aerodynamic force sums themselves
@@ -31,7 +32,11 @@ pub(super) fn define_external(bld: &mut Builder, external: &[ExternalAst]) -> Ve
                 },
             };
             let direction = [0, 1, 2].map(|k| bld.define(&format!("{base}/{}", axes[k]), x.direction[k]));
-            ExternalForce { name: x.name.clone(), kind: x.kind, frame: x.frame, location: x.location, direction, magnitude }
+            let location = match x.kind {
+                ExternalKind::Force => [0, 1, 2].map(|k| bld.define(&format!("{base}/location-{}-in", ["x", "y", "z"][k]), x.location[k])),
+                ExternalKind::Moment => [0, 1, 2].map(|_| bld.internal("external-moment-location", 0.0)),
+            };
+            ExternalForce { name: x.name.clone(), kind: x.kind, frame: x.frame, location, direction, magnitude }
         })
         .collect()
 }
