@@ -78,3 +78,59 @@ fn sensors_and_their_noise_match_between_cpu_and_gpu() {
     // The noise is on: the noisy sensors change from row to row.
     assert!(moved[5] && moved[6], "{moved:?}");
 }
+
+/// `<delay>` as JSBSim 1.3.3 reads it (against the live oracle, not a golden): no type is
+/// seconds, as `type="time"` is (0.05 s and 0.1 s: 6 and 12 frames), `type="frames"` a frame
+/// count, and an N-frame delay line returns what went in N - 1 frames before. Each delayed
+/// output is checked against the undelayed q of its own program, N - 1 rows back (exactly,
+/// 1e-9 rad/s), and against JSBSim's (1e-5 rad/s: the two programs' pitch rates differ by
+/// ~1e-6 rad/s at the trim; a delay one frame off differs by ~1e-3 rad/s in the doublet).
+#[test]
+fn delays_in_seconds_and_frames_match_jsbsim() {
+    let Some(py) = common::python_or_skip("delays_in_seconds_and_frames_match_jsbsim") else { return };
+    if common::jsbsim_root_or_skip("delays_in_seconds_and_frames_match_jsbsim").is_none() {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("ftma-delays-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let toy = common::repo().join("tests/data/toy/toy_sensors.xml");
+    let controls = common::golden("toy-sensors", "controls.csv");
+    let delayed = [("test/q-delay-default", 6), ("test/q-delay-actuator", 12), ("test/q-delay-switch", 4)];
+    let record = std::iter::once("velocities/q-rad_sec").chain(delayed.iter().map(|d| d.0)).collect::<Vec<_>>().join(",");
+    let oracle = common::repo().join("scripts/jsbsim_oracle.py");
+    let fly = |program: &[&str], out: &str| {
+        let out = dir.join(out);
+        let o = std::process::Command::new(program[0])
+            .args(&program[1..])
+            .args(["fly", "--aircraft", toy.to_str().unwrap(), "--altitude-ft", "8000", "--mach", "0.5", "--duration", "3"])
+            .args(["--controls", controls.to_str().unwrap(), "--record", &record, "--every", "1", "--out", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{program:?}: {}", String::from_utf8_lossy(&o.stderr));
+        common::read_csv(&out).1
+    };
+    let f = fly(&[env!("CARGO_BIN_EXE_ftma")], "ftma.csv");
+    let j = fly(&[&py, oracle.to_str().unwrap()], "jsbsim.csv");
+    assert_eq!(f.len(), j.len(), "row counts");
+    let mut bad = vec![];
+    for (k, (name, frames)) in delayed.iter().enumerate() {
+        let col = k + 2;
+        for (label, rows) in [("ftma", &f), ("JSBSim", &j)] {
+            // From the row after the first full delay: before it the line still holds the trim.
+            for i in *frames..rows.len() {
+                let want = rows[i + 1 - frames][1];
+                if (rows[i][col] - want).abs() > 1e-9 {
+                    bad.push(format!("{label} {name} row {i}: {} is not q {frames} - 1 rows back ({want})", rows[i][col]));
+                    break;
+                }
+            }
+        }
+        let d = f.iter().zip(&j).map(|(a, b)| (a[col] - b[col]).abs()).fold(0.0, f64::max);
+        eprintln!("{name} ({frames} frames): max |Δ| against JSBSim {d:.2e} rad/s");
+        if d > 1e-5 {
+            bad.push(format!("{name}: ftma and JSBSim differ by {d} rad/s (tolerance 1e-5)"));
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(bad.is_empty(), "{bad:#?}");
+}

@@ -270,9 +270,11 @@ fn parse_delay(c: &mut Ctx, n: roxmltree::Node) -> Option<DelaySpec> {
         c.err(d, format!("expected a number, found '{t}'"));
         return None;
     };
+    // FGFCSComponent: a `<delay>` without a type is in seconds (JSBSim 1.3.3 turns `<delay> 2
+    // </delay>` into 2 s of frames, as the global5000's and c172x's autopilot sensors use it).
     let seconds = match d.attribute("type") {
-        None | Some("frames") => false,
-        Some("time") => true,
+        Some("frames") => false,
+        None | Some("time") => true,
         Some(other) => {
             c.err(d, format!("delay type must be 'time' or 'frames', found '{other}'"));
             false

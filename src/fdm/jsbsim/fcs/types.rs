@@ -38,7 +38,8 @@ pub struct Clip {
     pub cyclic: bool,
 }
 
-/// `<delay>`: a length in frames, or in seconds (converted with the channel's dt).
+/// `<delay>`: a length in frames (`type="frames"`), or in seconds (`type="time"` or no type,
+/// as in JSBSim; converted with the channel's dt, rounded down).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DelaySpec {
     pub value: f64,

@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!-- Sensors of the toy aircraft (written for ftma's tests): an accelerometer away from the
-     CG and turned, a gyro, a magnetometer, a lagged, biased and quantised sensor, one delayed
-     by frames, and noisy ones (noise is compared between the executors, not with JSBSim). -->
+     CG and turned, a gyro, a magnetometer, a lagged, biased and quantised sensor, delayed ones
+     (frames and seconds), and noisy ones (noise is compared between the executors, not with JSBSim). -->
 <system name="toy sensors">
  <channel name="sensors">
   <accelerometer name="test/accel-z">
@@ -29,9 +29,23 @@
    <bias> 0.25 </bias>
    <quantization> <bits> 10 </bits> <min> -20 </min> <max> 20 </max> </quantization>
   </sensor>
+  <!-- Delays as JSBSim reads them: no type is seconds (0.05 s: 6 frames), as is type="time";
+       an N-frame delay line returns what went in N - 1 frames before. -->
+  <sensor name="test/q-delay-default">
+   <input>velocities/q-rad_sec</input>
+   <delay> 0.05 </delay>
+  </sensor>
+  <actuator name="test/q-delay-actuator">
+   <input>velocities/q-rad_sec</input>
+   <delay type="time"> 0.1 </delay>
+  </actuator>
+  <switch name="test/q-delay-switch">
+   <default value="velocities/q-rad_sec"/>
+   <delay type="frames"> 4 </delay>
+  </switch>
   <sensor name="test/q-delayed">
    <input>velocities/q-rad_sec</input>
-   <delay> 6 </delay>
+   <delay type="frames"> 6 </delay>
    <clipto> <min> -0.001 </min> <max> 0.001 </max> </clipto>
   </sensor>
   <sensor name="test/noisy-gauss">
