@@ -38,6 +38,7 @@ pub fn fly(world: &World, pilots: &Pilots, flights: &Flights) -> Vec<Episode> {
         return Vec::new();
     }
     let mut batch = Batch::new(world.model.clone(), n);
+    batch.seed = pilots.model_seed();
     if let Some(ids) = &flights.instance_of {
         for (lane, id) in ids.iter().enumerate() {
             batch.set(b::INSTANCE, lane, *id as f32);

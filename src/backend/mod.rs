@@ -23,7 +23,7 @@ pub use crate::config::BackendChoice;
 pub use adapter::{name_matches, AdapterDesc};
 pub use codegen_choice::Codegen;
 pub use history::{Episode, Step};
-pub use rollout::{Flights, Flown, NetPilot, Pilots, Rollout};
+pub use rollout::{model_seed, Flights, Flown, NetPilot, Pilots, Rollout};
 
 use crate::error::Error;
 

@@ -36,6 +36,28 @@ pub enum Pilots<'a> {
     Proportional(PGains),
 }
 
+/// The seed of the models' random numbers (turbulence, sensor noise; `Batch::seed`) for a
+/// batch of flights: a training trial's own (from its counter `trial`), so each trial flies
+/// its own gusts and noise; 0 for evaluation and the baseline pilots, so every evaluation
+/// (and every agent in it) flies the same air.
+pub fn model_seed(eval: bool, trial: u32) -> u32 {
+    if eval {
+        0
+    } else {
+        trial.wrapping_add(1).wrapping_mul(0x9E37_79B9)
+    }
+}
+
+impl Pilots<'_> {
+    /// [`model_seed`] of these pilots: a training trial's for agents' networks, else 0.
+    pub fn model_seed(&self) -> u32 {
+        match self {
+            Pilots::Nets { eval, trial, .. } => model_seed(*eval, *trial),
+            Pilots::HoldTrim | Pilots::Proportional(_) => 0,
+        }
+    }
+}
+
 /// Which flights to fly: flight `i` starts from `world.starts[start_of[i]]` and is flown by
 /// pilot `pilot_of[i]` (an index into [`Pilots::Nets`]'s nets; ignored by fixed pilots).
 #[derive(Debug, Clone, PartialEq)]

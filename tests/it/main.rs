@@ -35,5 +35,6 @@ mod sensors;
 mod sweep;
 mod task_rules;
 mod train_cli;
+mod trial_gusts;
 mod turbulence;
 mod winds;

@@ -203,6 +203,7 @@ impl GpuRollout {
             hist_stride: stride as u32,
             final_base: final_base as u32,
             n_starts: world.starts.len() as u32,
+            seed: crate::backend::rollout::model_seed(eval, trial),
             ..b.params
         };
         b.dispatch(Entry::Reset, &base)?;
