@@ -155,6 +155,25 @@ fn solve(mut a: Vec<Vec<f64>>, mut rhs: Vec<f64>) -> Option<Vec<f64>> {
     Some(x)
 }
 
+/// One trim evaluation of every lane of `work` (each already at its candidate): JSBSim's
+/// sequence when its trim sets the throttles (FGTrimAxis::setThrottlesPct), on a state whose
+/// FCS has first seen the candidate for [`TRIM_PASSES`] frames. For each engine, a frame
+/// (JSBSim's `Initialize` and `Run`, which puts a turboprop in its trim phase) and then
+/// FGPropulsion::GetSteadyState, which marches every propeller engine; then [`TRIM_PASSES`]
+/// frames that read the marched state. The count matters where the march does not settle:
+/// the L410's windmilling propellers alternate between two states from one march to the
+/// next, and JSBSim's two marches per throttle setting (one per engine) bring them back to
+/// the one that gives no thrust.
+fn evaluate(work: &mut Batch) {
+    work.run(TRIM_PASSES, Mode::TRIM);
+    if work.model.engines.iter().any(|e| e.thruster.propeller.is_some()) {
+        for _ in 0..work.model.engines.len() {
+            work.run(1, Mode::TRIM_STEADY);
+        }
+        work.run(TRIM_PASSES, Mode::TRIM);
+    }
+}
+
 /// Trims instance `inst` of `batch` at the IC (position and speed already applied by
 /// [`ic::initialize`]) and leaves it in the trimmed state.
 pub fn trim(batch: &mut Batch, inst: usize, ic: &InitialCondition, mode: TrimMode) -> Result<TrimResult, Error> {
@@ -179,7 +198,7 @@ pub fn trim(batch: &mut Batch, inst: usize, ic: &InitialCondition, mode: TrimMod
             work.set_lane_state(l, &base_state);
             p.set(work, l, xv);
         }
-        work.run(TRIM_PASSES, Mode::TRIM);
+        evaluate(work);
         (0..xs.len()).map(|l| p.residuals(work, l)).collect()
     };
     // A throttle with no effect anywhere in its range (no engine, or only rockets, which do

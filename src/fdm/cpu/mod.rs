@@ -23,15 +23,23 @@ pub struct Mode {
     pub fcs_dt: f32,
     /// JSBSim's trim status: kinematics jump, filters and actuators are at steady state.
     pub trimming: bool,
+    /// FGPropulsion::GetSteadyState before this frame's propulsion: each propeller engine
+    /// marched in 0.5 s steps to its steady state (JSBSim's trim calls it when it sets the
+    /// throttles, once per engine; see [`crate::fdm::trim`]).
+    pub steady: bool,
 }
 
 impl Mode {
     /// A normal frame at JSBSim's default rate.
-    pub const RUN: Mode = Mode { dt: DT, fcs_dt: DT, trimming: false };
+    pub const RUN: Mode = Mode { dt: DT, fcs_dt: DT, trimming: false, steady: false };
     /// An initialisation pass (JSBSim's run_ic): every model once with dt = 0.
-    pub const INIT: Mode = Mode { dt: 0.0, fcs_dt: DT, trimming: false };
-    /// A trim evaluation.
-    pub const TRIM: Mode = Mode { dt: 0.0, fcs_dt: DT, trimming: true };
+    pub const INIT: Mode = Mode { dt: 0.0, fcs_dt: DT, trimming: false, steady: false };
+    /// A frame of a trim evaluation (JSBSim's `Initialize` + `Run` while trimming).
+    pub const TRIM: Mode = Mode { dt: 0.0, fcs_dt: DT, trimming: true, steady: false };
+    /// A trim frame whose propulsion first marches the propeller engines to their steady
+    /// state (FGPropulsion::GetSteadyState, which JSBSim's trim runs after setting the
+    /// throttles).
+    pub const TRIM_STEADY: Mode = Mode { dt: 0.0, fcs_dt: DT, trimming: true, steady: true };
 }
 
 /// One chunk of lanes.
@@ -256,7 +264,7 @@ pub fn run_frame(m: &Model, x: &mut [f32], w: usize, mode: Mode, seed: u32) {
     for_lanes(x, w, |l| mass::mass_balance(l, &m.mass, &m.tanks, m.buoyancy.totals));
     for_lanes(x, w, |l| aux::auxiliary(l, &m.metrics));
     ops::run(&m.propulsion_fns, x, w, &ctx);
-    for_lanes(x, w, |l| propulsion::propulsion(l, m, mode.dt, mode.dt == 0.0, mode.trimming));
+    for_lanes(x, w, |l| propulsion::propulsion(l, m, mode.dt, mode.dt == 0.0, mode.steady));
     for_lanes(x, w, forces::lift_coefficient);
     ops::run(&m.aero_fns, x, w, &ctx);
     for_lanes(x, w, |l| {
