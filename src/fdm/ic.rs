@@ -133,6 +133,10 @@ pub fn set_running(batch: &mut Batch) {
     let m = batch.model.clone();
     for e in &m.engines {
         match &e.kind {
+            EngineKind::Turbine(t) if e.thruster.propeller.is_some() => {
+                let pr = e.thruster.propeller.as_ref().expect("matched a propeller");
+                batch.for_each_lane(|l| crate::fdm::prop_drive::init_running_turbine(l, e, t, pr));
+            }
             EngineKind::Turbine(t) => {
                 batch.set_all(e.slots.running, 1.0);
                 batch.set_all(e.slots.n1, t.max_n1);

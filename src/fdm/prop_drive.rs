@@ -4,7 +4,7 @@
 //! properties written back; JSBSim's GetSteadyState (engine and propeller marched in 0.5 s
 //! steps until the thrust holds to 1e-4 lbf for 120 steps, at most 6,000) and InitRunning.
 
-use crate::fdm::ir::{Bldc, Electric, Engine, Piston, Propeller, Turboprop};
+use crate::fdm::ir::{Bldc, Electric, Engine, Piston, Propeller, TurbineParams, Turboprop};
 use crate::fdm::lane::Lane;
 use crate::fdm::mass::structural_to_body;
 use crate::fdm::piston::{piston, PistonInputs, PistonState, HP_TO_FTLBS, INHG_TO_PA, PSF_TO_PA};
@@ -302,6 +302,48 @@ pub fn init_running_turboprop(l: &mut Lane, e: &Engine, t: &Turboprop, pr: &Prop
     turboprop(&t.p, &mut st, &TurbopropInputs { throttle: 1.0, ..i }, 0.0);
     write_turboprop(l, e, t, &st);
     march_to_steady_state(l, e, Power::Turboprop(t), pr, Some((1.0, 0.0)));
+}
+
+/// JSBSim's InitRunning for a turbine_engine driving a propeller (the C130's T56), then
+/// the propulsion model's steady state. FGTurbine::InitRunning sets the spools from the
+/// throttle position of its last frame and leaves the engine in its run phase, so
+/// GetSteadyState's march runs the engine's run phase at full throttle: the spools climb at
+/// their spool-up rates, 0.5 s a step, and the propeller spins up with them. (A march whose
+/// engine starts at full power instead, as one after a trim frame does, can throw a
+/// propeller at rest into a cycle between 0 rpm and far beyond its governed speed: the
+/// trim's marches then never reach the propeller's steady state.) Full throttle is the
+/// propulsion model's input only: the throttle position is put back afterwards.
+pub fn init_running_turbine(l: &mut Lane, e: &Engine, t: &TurbineParams, pr: &Propeller) {
+    let s = &e.slots;
+    let throttle = l.g(s.throttle_pos);
+    l.s(s.running, 1.0);
+    l.s(s.n2, t.idle_n2 + throttle * (t.max_n2 - t.idle_n2));
+    l.s(s.n1, t.idle_n1 + throttle * (t.max_n1 - t.idle_n1));
+    l.s(s.spooled, 1.0);
+    l.s(s.throttle_pos, 1.0);
+    let mut d = read(l, e, Power::Turbine(0.0), pr);
+    let (mut last, mut steady_count) = (0.0f64, 0u32);
+    let mut outputs = None;
+    for _ in 0..STEADY_MAX {
+        let value = crate::fdm::turbine::turbine(l, t, s, STEADY_DT as f32, false) as f64;
+        let (hp, map_pa, out) = step(&mut d, Power::Turbine(value), pr, STEADY_DT);
+        let thrust = out.thrust;
+        outputs = Some((hp, map_pa, out));
+        if (last - thrust).abs() < STEADY_TOL {
+            steady_count += 1;
+            if steady_count > STEADY_HOLD {
+                break;
+            }
+        } else {
+            steady_count = 0;
+        }
+        last = thrust;
+    }
+    write_state(l, e, Power::Turbine(0.0), pr, &d);
+    if let Some((hp, map_pa, out)) = outputs {
+        write_outputs(l, e, Power::Turbine(0.0), pr, hp, map_pa, &out);
+    }
+    l.s(s.throttle_pos, throttle);
 }
 
 /// JSBSim's InitRunning for an electric motor (FGElectric or a brushless DC motor): nothing
