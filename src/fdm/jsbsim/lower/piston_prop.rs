@@ -34,13 +34,19 @@ const MIXTURE: [(f64, f64); 15] = [
     (0.12500, 0.00000),
 ];
 
+/// The ambient pressure when JSBSim loads an aircraft (psf): its standard sea level.
+const LOAD_PRESSURE_PSF: f64 = 2116.228;
+
 /// Defines a piston engine's properties and state.
 pub(super) fn define_piston_slots(bld: &mut Builder, i: usize, mixture: [u32; 2]) -> PistonSlots {
     let p = |w: &str| engine_prop(i, w);
     PistonSlots {
         map_pa: bld.define(&p("map-pa"), 0.0),
         map_inhg: bld.define(&p("map-inhg"), 0.0),
-        tmap: bld.internal("piston throttle manifold pressure (Pa)", 0.0),
+        // FGPiston::ResetToIC at load: the ambient pressure of JSBSim's atmosphere at load
+        // time (sea level, standard day), which run_ic (dt = 0) leaves as it is; it is where
+        // set-running's march to the steady state starts from.
+        tmap: bld.internal("piston throttle manifold pressure (Pa)", (LOAD_PRESSURE_PSF * PSF_TO_PA) as f32),
         power_hp: bld.define(&p("power-hp"), 0.0),
         magnetos: bld.internal("piston magnetos", 0.0),
         mixture_cmd: mixture[0],
