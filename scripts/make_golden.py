@@ -39,6 +39,19 @@ AT = [
     # engine 0 alone.
     ("DHC6-10000", "DHC6", "10000", "0.25"),
 ]
+# JSBSim aircraft at their survey condition with its own initial-condition options (golden dir,
+# aircraft, oracle IC options): the standard controls, trim.json, controls.csv and fly.csv
+# (no frames.json). Each needs a propeller engine's march to its steady state where it does
+# not settle: the L410's windmilling propellers (engines that do not run after set-running)
+# alternate from one march to the next; the C130's turbines hand their thrust to their
+# propellers as power; the B17's governors cycle between their pitch stops.
+AT_IC = [
+    ("L410-glide", "L410", ["--altitude-ft", "10000", "--mach", "0.25", "--gamma-deg", "-6.6523",
+                            "--init-prop", "gear/gear-cmd-norm=0"]),
+    ("C130-descent", "C130", ["--altitude-ft", "10000", "--mach", "0.35", "--gamma-deg", "-5.798",
+                              "--init-prop", "gear/gear-cmd-norm=0"]),
+    ("B17-3500", "B17", ["--altitude-ft", "3500", "--vc-kts", "120", "--init-prop", "gear/gear-cmd-norm=0"]),
+]
 # Cases with their own controls: (golden dir, aircraft, ft, Mach, rows (t, elevator, throttle of
 # engine 0)). global5000-asym: engine 0 to 0.95 from the trim, elevator -0.03 at 15 s (the
 # case where reading the bare throttle as every engine's parts from JSBSim by 30 ft).
@@ -99,7 +112,7 @@ def run(cmd: list[str]) -> str:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--aircraft", default=",".join(AIRCRAFT + [o[0] for o in OWN] + [o[0] for o in AT] + [o[0] for o in OWN_CONTROLS] + [o[0] for o in FREE]))
+    ap.add_argument("--aircraft", default=",".join(AIRCRAFT + [o[0] for o in OWN] + [o[0] for o in AT] + [o[0] for o in OWN_CONTROLS] + [o[0] for o in AT_IC] + [o[0] for o in FREE]))
     a = ap.parse_args()
     py = sys.executable
     free = {o[0]: o[1:] for o in FREE}
@@ -107,6 +120,7 @@ def main() -> None:
     cases.update({o[0]: (os.path.join(HERE, "..", o[1]), o[2], o[3]) for o in OWN})
     cases.update({o[0]: (o[1], o[2], o[3]) for o in AT + OWN_CONTROLS})
     rows_of = {o[0]: o[4] for o in OWN_CONTROLS}
+    at_ic = {o[0]: o[1:] for o in AT_IC}
     for ac in a.aircraft.split(","):
         if ac in free:
             aircraft, opts, seconds, record = free[ac]
@@ -116,10 +130,14 @@ def main() -> None:
                  "--every", "120", "--out", os.path.join(d, "fly.csv")])
             print(ac, "ok", file=sys.stderr)
             continue
-        aircraft, alt, mach = cases[ac]
+        if ac in at_ic:
+            aircraft, opts = at_ic[ac]
+            ic = ["--aircraft", aircraft, *opts]
+        else:
+            aircraft, alt, mach = cases[ac]
+            ic = ["--aircraft", aircraft, "--altitude-ft", alt, "--mach", mach]
         d = os.path.join(OUT, ac)
         os.makedirs(d, exist_ok=True)
-        ic = ["--aircraft", aircraft, "--altitude-ft", alt, "--mach", mach]
         trim = scrub(json.loads(run([py, ORACLE, "trim", *ic, "--json"])))
         with open(os.path.join(d, "trim.json"), "w") as f:
             json.dump(trim, f, indent=1, sort_keys=True)
@@ -131,6 +149,9 @@ def main() -> None:
             for t, e, th in rows_of.get(ac, standard):
                 f.write(f"{t},{e},{th!r}\n")
         run([py, ORACLE, "fly", *ic, "--duration", "30", "--controls", ctl, "--record", ",".join(RECORD), "--every", "12", "--out", os.path.join(d, "fly.csv")])
+        if ac in at_ic:
+            print(ac, "ok", file=sys.stderr)
+            continue
         frames = os.path.join(d, "frames.json")
         run([py, ORACLE, "frames", *ic, "--controls", ctl, "--t0", repr(6.25 - 2 * DT), "--count", "3", "--out", frames])
         with open(frames) as f:

@@ -23,8 +23,74 @@ fn ic_at(aircraft: &str, altitude_ft: f32, mach: f32) -> AircraftIc {
 }
 
 fn ftma_trim(aircraft: &str, alt: f32, mach: f32) -> serde_json::Value {
-    let args = TrimArgs { ic: ic_at(aircraft, alt, mach), trim: TrimChoice::Full, json: true };
+    ftma_trim_at(ic_at(aircraft, alt, mach))
+}
+
+fn ftma_trim_at(ic: AircraftIc) -> serde_json::Value {
+    let aircraft = ic.aircraft.clone();
+    let args = TrimArgs { ic, trim: TrimChoice::Full, json: true };
     serde_json::from_str(&ftma::commands::trim::run(&args).unwrap_or_else(|e| panic!("{aircraft}: {e}"))).unwrap()
+}
+
+/// JSBSim aircraft at their survey condition (docs/aircraft-support.md), golden vectors from
+/// scripts/make_golden.py's AT_IC: (golden dir, aircraft, altitude ft, Mach or calibrated kt,
+/// flight-path angle deg), gear up. Each trims only where ftma marches its propellers to their
+/// steady state as JSBSim does: the L410's windmilling propellers (its engines do not run
+/// after set-running) alternate from one march to the next, and JSBSim's trim marches once
+/// per engine after each throttle setting; the C130's turbines spool up in set-running's march
+/// with their propellers; the B17's manifold pressure starts from JSBSim's load-time ambient,
+/// which sets where its governors' cycle ends.
+const AT_IC: &[(&str, &str, f32, ftma::Speed, f32)] = &[
+    ("L410-glide", "L410", 10000.0, ftma::Speed::Mach(0.25), -6.6523),
+    ("C130-descent", "C130", 10000.0, ftma::Speed::Mach(0.35), -5.798),
+    ("B17-3500", "B17", 3500.0, ftma::Speed::VcKts(120.0), 0.0),
+];
+
+fn at_ic(aircraft: &str, altitude_ft: f32, speed: ftma::Speed, gamma_deg: f32) -> AircraftIc {
+    let mut ic = aircraft_ic(aircraft, altitude_ft, 0.0);
+    match speed {
+        ftma::Speed::Mach(m) => ic.mach = Some(m),
+        ftma::Speed::VcKts(v) => (ic.mach, ic.vc_kts) = (None, Some(v)),
+        ftma::Speed::VtFps(v) => (ic.mach, ic.vt_fps) = (None, Some(v)),
+    }
+    ic.gamma_deg = gamma_deg;
+    ic.init_prop = vec!["gear/gear-cmd-norm=0".into()];
+    ic
+}
+
+#[test]
+fn propeller_trims_at_their_own_conditions_match_jsbsim_golden() {
+    if jsbsim_root_or_skip("propeller_trims_at_their_own_conditions_match_jsbsim_golden").is_none() {
+        return;
+    }
+    let mut bad = vec![];
+    for (dir, ac, alt, speed, gamma) in AT_IC {
+        let jsb: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(golden(dir, "trim.json")).unwrap()).unwrap();
+        let ours = ftma_trim_at(at_ic(ac, *alt, *speed, *gamma));
+        bad.extend(check_trim(dir, &ours, &jsb));
+        // The thrust at the trim, per engine: the L410's 0 lbf, the C130's ≈ 20 lbf, the B17's
+        // ≈ 912 lbf (a governor cycle's end, not the propeller's own steady state).
+        let (t, tj) = (ours["thrust_lbs"][0].as_f64().unwrap(), jsb["thrust_lbs"][0].as_f64().unwrap());
+        eprintln!("{dir}: thrust {t:.3} lbf, JSBSim {tj:.3} lbf");
+        if (t - tj).abs() > 0.01 * tj.abs().max(10.0) {
+            bad.push(format!("{dir}: thrust {t} lbf, JSBSim {tj} lbf"));
+        }
+    }
+    assert!(bad.is_empty(), "{bad:#?}");
+}
+
+#[test]
+fn propeller_flights_at_their_own_conditions_match_jsbsim_golden() {
+    if jsbsim_root_or_skip("propeller_flights_at_their_own_conditions_match_jsbsim_golden").is_none() {
+        return;
+    }
+    let mut bad = vec![];
+    for (dir, ac, alt, speed, gamma) in AT_IC {
+        let jsb = read_csv(&golden(dir, "fly.csv"));
+        let ours = ftma_flight_at(at_ic(ac, *alt, *speed, *gamma), golden(dir, "controls.csv"), jsb.0[1..].to_vec(), 12);
+        bad.extend(check_flight(dir, &ours, &jsb));
+    }
+    assert!(bad.is_empty(), "{bad:#?}");
 }
 
 fn check_trim(aircraft: &str, ours: &serde_json::Value, jsb: &serde_json::Value) -> Vec<String> {
@@ -66,8 +132,13 @@ fn trims_match_jsbsim_golden() {
 }
 
 fn ftma_flight(aircraft: &str, alt: f32, mach: f32, controls: PathBuf, record: Vec<String>, every: usize) -> (Vec<String>, Vec<Vec<f64>>) {
+    ftma_flight_at(ic_at(aircraft, alt, mach), controls, record, every)
+}
+
+fn ftma_flight_at(ic: AircraftIc, controls: PathBuf, record: Vec<String>, every: usize) -> (Vec<String>, Vec<Vec<f64>>) {
+    let aircraft = ic.aircraft.clone();
     let args = FlyArgs {
-        ic: ic_at(aircraft, alt, mach),
+        ic,
         trim: TrimChoice::Full,
         duration: 30.0,
         controls: Some(controls),
