@@ -13,9 +13,10 @@ use crate::fdm::rocket;
 use crate::fdm::turbine::turbine;
 use glam::Vec3;
 
-/// Runs Propulsion (after its functions) for one lane; `steady` (a trim evaluation) marches
-/// piston engines to their steady state first.
-pub fn propulsion(l: &mut Lane, m: &Model, dt: f32, trim: bool, steady: bool) {
+/// Runs Propulsion (after its functions) for one lane: `trim` is a dt-0 pass (run_ic's or a
+/// trim evaluation's), `trimming` JSBSim's trim status (a trim evaluation), and `steady`
+/// marches the propeller engines to their steady state first (GetSteadyState).
+pub fn propulsion(l: &mut Lane, m: &Model, dt: f32, trim: bool, trimming: bool, steady: bool) {
     let cg = l.v3([b::CG_X, b::CG_Y, b::CG_Z]);
     let mut f = Vec3::ZERO;
     let mut mo = Vec3::ZERO;
@@ -62,7 +63,7 @@ pub fn propulsion(l: &mut Lane, m: &Model, dt: f32, trim: bool, steady: bool) {
         // it under trim status), run_ic's included: there it draws nothing (dt 0) but sets
         // the engine's starved flag, which the steady-state march of propulsion/set-running
         // then reads (an aircraft whose feed tanks start empty starts with its engines out).
-        if !steady {
+        if !trimming {
             consume_fuel(l, m, e, dt);
         }
     }
