@@ -9,6 +9,7 @@ use crate::fdm::eom::{dcm_n2b, quat};
 use crate::fdm::ir::Metrics;
 use crate::fdm::lane::Lane;
 use crate::fdm::mass::structural_to_body;
+use crate::fdm::outputs::Outputs;
 use crate::fdm::props::b;
 
 /// Knots per ft/s.
@@ -41,8 +42,9 @@ pub fn mach_from_impact_pressure(qc: f32, p: f32) -> f32 {
     m
 }
 
-/// Runs Auxiliary for one lane.
-pub fn auxiliary(l: &mut Lane, m: &Metrics) {
+/// Runs Auxiliary for one lane, with only the groups of output-only built-ins in `o`
+/// ([`crate::fdm::outputs`]).
+pub fn auxiliary(l: &mut Lane, m: &Metrics, o: Outputs) {
     // Air-relative velocities and rates: the body velocity less the total wind (steady, gust
     // and turbulence, NED) in body axes; the rates less the turbulence's.
     let steady = l.v3([b::WIND_N, b::WIND_E, b::WIND_D]);
@@ -85,17 +87,21 @@ pub fn auxiliary(l: &mut Lane, m: &Metrics) {
     l.s(b::THETADOT, q * cphi - r * sphi);
     // Ground speed, track and flight-path angle.
     let vned = l.v3([b::VN, b::VE, b::VD]);
-    let vg = (vned.x * vned.x + vned.y * vned.y).sqrt();
-    l.s(b::VG, vg);
-    l.s(b::NED_VEL_MAG, (vg * vg + vned.z * vned.z).sqrt());
-    let mut psi_gt = vned.y.atan2(vned.x);
-    if psi_gt < 0.0 {
-        psi_gt += std::f32::consts::TAU;
+    if o.flight_path {
+        let vg = (vned.x * vned.x + vned.y * vned.y).sqrt();
+        l.s(b::VG, vg);
+        l.s(b::NED_VEL_MAG, (vg * vg + vned.z * vned.z).sqrt());
+        let gamma = if vg > 0.0 || vned.z != 0.0 { (-vned.z).atan2(vg) } else { 0.0 };
+        l.s(b::GAMMA_RAD, gamma);
+        l.s(b::GAMMA_DEG, gamma.to_degrees());
     }
-    l.s(b::PSI_GT_RAD, psi_gt);
-    let gamma = if vg > 0.0 || vned.z != 0.0 { (-vned.z).atan2(vg) } else { 0.0 };
-    l.s(b::GAMMA_RAD, gamma);
-    l.s(b::GAMMA_DEG, gamma.to_degrees());
+    if o.track {
+        let mut psi_gt = vned.y.atan2(vned.x);
+        if psi_gt < 0.0 {
+            psi_gt += std::f32::consts::TAU;
+        }
+        l.s(b::PSI_GT_RAD, psi_gt);
+    }
     let vt = (u * u + v * v + w * w).sqrt();
     let muw = u * u + w * w;
     let (mut alpha, mut beta, mut adot, mut bdot) = (0.0, 0.0, 0.0, 0.0);
@@ -139,18 +145,20 @@ pub fn auxiliary(l: &mut Lane, m: &Metrics) {
     l.s(b::MACH_U, u / a);
     let p = l.g(b::P_PSF);
     let pt = pitot_total_pressure(mach, p);
-    let qc = pt - p;
-    let a_sl = (GAMMA * R_AIR * T_SL).sqrt();
-    let vc = if vt > 0.0 { mach_from_impact_pressure(qc, P_SL) * a_sl } else { 0.0 };
-    l.s(b::VC_FPS, vc);
-    l.s(b::VC_KTS, vc * FPS_TO_KTS);
-    let ve = vt * (rho / RHO_SL_STD).sqrt();
-    l.s(b::VE_FPS, ve);
-    l.s(b::VE_KTS, ve * FPS_TO_KTS);
-    let t = l.g(b::T_R);
-    let tat = t * (1.0 + 0.2 * mach * mach);
-    l.s(b::TAT_R, tat);
-    l.s(b::TAT_C, (tat - 491.67) / 1.8);
+    if o.airspeeds {
+        let qc = pt - p;
+        let a_sl = (GAMMA * R_AIR * T_SL).sqrt();
+        let vc = if vt > 0.0 { mach_from_impact_pressure(qc, P_SL) * a_sl } else { 0.0 };
+        l.s(b::VC_FPS, vc);
+        l.s(b::VC_KTS, vc * FPS_TO_KTS);
+        let ve = vt * (rho / RHO_SL_STD).sqrt();
+        l.s(b::VE_FPS, ve);
+        l.s(b::VE_KTS, ve * FPS_TO_KTS);
+        let t = l.g(b::T_R);
+        let tat = t * (1.0 + 0.2 * mach * mach);
+        l.s(b::TAT_R, tat);
+        l.s(b::TAT_C, (tat - 491.67) / 1.8);
+    }
     l.s(b::PT_PSF, pt);
     let nu = l.g(b::KIN_VISC);
     if nu > 0.0 {
@@ -166,7 +174,13 @@ pub fn auxiliary(l: &mut Lane, m: &Metrics) {
         l.s(b::H_B_CG, agl / span);
         l.s(b::H_B_MAC, (agl - rp_down) / span);
     }
-    // Pilot accelerations: last frame's body acceleration plus rotation terms at the eye.
+    if o.pilot {
+        pilot(l, cg);
+    }
+}
+
+/// Pilot accelerations: last frame's body acceleration plus rotation terms at the eye.
+fn pilot(l: &mut Lane, cg: glam::Vec3) {
     let acc = l.v3([b::BODY_AX, b::BODY_AY, b::BODY_AZ]);
     let eye = structural_to_body(l.v3([b::EYE_X, b::EYE_Y, b::EYE_Z]), cg);
     let wi = l.v3([b::PI, b::QI, b::RI]);

@@ -9,6 +9,7 @@
 
 use crate::fdm::earth;
 use crate::fdm::lane::Lane;
+use crate::fdm::outputs::Outputs;
 use crate::fdm::props::b;
 use glam::{Mat3, Quat, Vec3};
 
@@ -135,6 +136,12 @@ pub fn propagate(l: &mut Lane, dt: f32) {
 /// rates, Euler angles, position properties, the ECI velocity. (Air-relative velocities and rates, Euler
 /// rates and the ground track are FGAuxiliary's, computed later in the frame.)
 pub fn derived(l: &mut Lane) {
+    derived_with(l, Outputs::ALL);
+}
+
+/// [`derived`], with only the groups of output-only built-ins in `o`
+/// ([`crate::fdm::outputs`]).
+pub fn derived_with(l: &mut Lane, o: Outputs) {
     let (sin_lat, cos_lat) = lat_sc(l);
     let h = l.g(b::H_SL_FT);
     let c = dcm_n2b(quat(l));
@@ -146,7 +153,19 @@ pub fn derived(l: &mut Lane) {
     l.set_v3([b::PHI_RAD, b::THETA_RAD, b::PSI_RAD], e);
     l.set_v3([b::PHI_DEG, b::THETA_DEG, b::PSI_DEG], Vec3::new(e.x.to_degrees(), e.y.to_degrees(), e.z.to_degrees()));
     l.set_v3([b::ROLL_RAD, b::PITCH_RAD, b::HEADING_RAD], e);
-    // Position.
+    let agl = h - l.g(b::TERRAIN_FT);
+    l.s(b::H_AGL_FT, agl);
+    l.s(b::H_DOT, -vned.z);
+    if o.position {
+        position(l, sin_lat, cos_lat, h, &c, agl);
+    }
+    if o.eci {
+        crate::fdm::eci::velocities(l);
+    }
+}
+
+/// The position properties of [`crate::fdm::outputs::POSITION`].
+fn position(l: &mut Lane, sin_lat: f32, cos_lat: f32, h: f32, c: &Mat3, agl: f32) {
     let lat = l.g(b::LAT0) + l.g(b::DLAT);
     let lon = l.g(b::LON0) + l.g(b::DLON);
     let (radius, lat_gc) = earth::geocentric(sin_lat, cos_lat, h);
@@ -167,11 +186,7 @@ pub fn derived(l: &mut Lane) {
     l.s(b::SEA_LEVEL_RADIUS, rsl);
     l.s(b::H_SL_M, h * 0.3048);
     l.s(b::GEOD_ALT_FT, h);
-    let agl = h - l.g(b::TERRAIN_FT);
-    l.s(b::H_AGL_FT, agl);
     l.s(b::H_AGL_KM, agl * 0.000_304_8);
-    l.s(b::H_DOT, -vned.z);
-    crate::fdm::eci::velocities(l);
 }
 
 /// FGAccelerations: sums the forces and moments and writes the derivatives the next

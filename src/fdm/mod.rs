@@ -21,6 +21,7 @@ pub mod lane;
 pub mod magnetic;
 pub mod mass;
 pub mod orbit;
+pub mod outputs;
 pub mod piston;
 pub mod prop_drive;
 pub mod propeller;

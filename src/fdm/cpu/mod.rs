@@ -6,6 +6,7 @@ pub(crate) mod ops;
 use crate::fdm::atmosphere;
 use crate::fdm::ir::Model;
 use crate::fdm::lane::for_lanes;
+use crate::fdm::outputs::Outputs;
 use crate::fdm::props::b;
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -186,17 +187,11 @@ impl Batch {
         let (m, w, seed) = (&*self.model, self.w, self.seed);
         if self.chunks.len() == 1 || !self.parallel {
             for ch in &mut self.chunks {
-                for _ in 0..frames {
-                    run_frame(m, &mut ch.x, w, mode, seed);
-                }
+                run_frames(m, &mut ch.x, w, frames, mode, seed);
             }
             return;
         }
-        self.chunks.par_iter_mut().for_each(|ch| {
-            for _ in 0..frames {
-                run_frame(m, &mut ch.x, w, mode, seed);
-            }
-        });
+        self.chunks.par_iter_mut().for_each(|ch| run_frames(m, &mut ch.x, w, frames, mode, seed));
     }
 
     /// Runs each model's state preparation (initial derivatives) as JSBSim does after an
@@ -214,16 +209,30 @@ impl Batch {
     }
 }
 
+/// `frames` frames on one chunk: the output-only built-ins the model does not read are
+/// computed on the last frame only ([`crate::fdm::outputs`]).
+fn run_frames(m: &Model, x: &mut [f32], w: usize, frames: usize, mode: Mode, seed: u32) {
+    let every = Outputs::every_frame(m);
+    for k in 0..frames {
+        run_frame_with(m, x, w, mode, seed, if k + 1 == frames { Outputs::ALL } else { every });
+    }
+}
+
 /// One JSBSim frame (`FGFDMExec::Run`) on one chunk, models in JSBSim's order:
 /// Propagate, Atmosphere, FCS, MassBalance, Auxiliary, Propulsion, Aerodynamics,
 /// ExternalReactions, BuoyantForces, Accelerations.
 pub fn run_frame(m: &Model, x: &mut [f32], w: usize, mode: Mode, seed: u32) {
+    run_frame_with(m, x, w, mode, seed, Outputs::ALL);
+}
+
+/// [`run_frame`], computing only the groups of output-only built-ins in `o`.
+fn run_frame_with(m: &Model, x: &mut [f32], w: usize, mode: Mode, seed: u32, o: Outputs) {
     use crate::fdm::{aux, eom, forces, mass, propulsion};
     if mode.dt > 0.0 {
         for_lanes(x, w, |l| eom::propagate(l, mode.dt));
     }
     for_lanes(x, w, |l| {
-        eom::derived(l);
+        eom::derived_with(l, o);
         if m.orbital {
             crate::fdm::orbit::orbital(l);
         }
@@ -254,7 +263,7 @@ pub fn run_frame(m: &Model, x: &mut [f32], w: usize, mode: Mode, seed: u32) {
     }
     ops::run(&m.fcs, x, w, &ctx);
     for_lanes(x, w, |l| mass::mass_balance(l, &m.mass, &m.tanks, m.buoyancy.totals));
-    for_lanes(x, w, |l| aux::auxiliary(l, &m.metrics));
+    for_lanes(x, w, |l| aux::auxiliary(l, &m.metrics, o));
     ops::run(&m.propulsion_fns, x, w, &ctx);
     for_lanes(x, w, |l| propulsion::propulsion(l, m, mode.dt, mode.dt == 0.0, mode.trimming));
     for_lanes(x, w, forces::lift_coefficient);

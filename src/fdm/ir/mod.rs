@@ -93,6 +93,11 @@ pub struct Model {
     pub notes: Vec<String>,
     /// The model reads an `orbital/*` property, so the frame computes the orbital elements.
     pub orbital: bool,
+    /// For each built-in slot, whether the aircraft's files read it (a function, a
+    /// component's input or test, an engine's or thruster's table): the CPU executor
+    /// computes the output-only built-ins a model reads on every frame
+    /// ([`crate::fdm::outputs`]).
+    pub builtin_reads: Vec<bool>,
 }
 
 impl Model {

@@ -52,6 +52,8 @@ pub(super) struct Builder {
     pub(super) host_defined: Vec<String>,
     /// A read resolved to an orbital element (`orbital/*`).
     pub(super) reads_orbital: bool,
+    /// For each built-in slot, whether a read resolved to it.
+    pub(super) builtin_reads: Vec<bool>,
 }
 
 impl Builder {
@@ -75,6 +77,7 @@ impl Builder {
             host: HashSet::new(),
             host_defined: Vec::new(),
             reads_orbital: false,
+            builtin_reads: vec![false; props::NAMES.len()],
         };
         for (i, name) in props::NAMES.iter().enumerate() {
             s.slots.push(SlotInfo { name: name.to_string(), init: props::DEFAULTS[i], public: true, constant: false });
@@ -155,6 +158,9 @@ impl Builder {
         }
         if let Some(&s) = self.by_name.get(name) {
             self.reads_orbital |= crate::fdm::orbit::SLOTS.contains(&s);
+            if let Some(r) = self.builtin_reads.get_mut(s as usize) {
+                *r = true;
+            }
             return Val::S(s);
         }
         if self.host.contains(name) {

@@ -86,6 +86,7 @@ pub fn lower(parts: Parts, issues: &mut Vec<LoadIssue>) -> Model {
         buoyancy,
         notes,
         orbital: bld.reads_orbital,
+        builtin_reads: bld.builtin_reads,
     }
 }
 
