@@ -150,7 +150,14 @@ fn read(l: &Lane, e: &Engine, power: Power, pr: &Propeller) -> Drive {
 /// One step of the engine and its propeller; returns the engine's power (hp), manifold
 /// pressure and the propeller's outputs.
 fn step(d: &mut Drive, power: Power, pr: &Propeller, dt: f64) -> (f64, f64, PropOutputs) {
-    let (hp, map_pa, shaft) = match power {
+    let (hp, map_pa, shaft) = drive_power(d, power, pr, dt);
+    (hp, map_pa, turn(d, pr, shaft, dt))
+}
+
+/// The engine's half of [`step`]: its power (hp), manifold pressure and shaft power
+/// (ft·lbf/s).
+fn drive_power(d: &mut Drive, power: Power, pr: &Propeller, dt: f64) -> (f64, f64, f64) {
+    match power {
         Power::Piston(p) => {
             d.inputs.rpm = d.prop.rpm * pr.p.gear_ratio;
             let out = piston(&p.p, &mut d.piston, &d.inputs, dt);
@@ -182,12 +189,16 @@ fn step(d: &mut Drive, power: Power, pr: &Propeller, dt: f64) -> (f64, f64, Prop
             let (power, current, hp) = m.shaft_power(d.prop.rpm, d.inputs.throttle);
             (hp, current, power)
         }
-    };
+    }
+}
+
+/// The propeller's half of [`step`], turned by `shaft` (ft·lbf/s).
+fn turn(d: &mut Drive, pr: &Propeller, shaft: f64, dt: f64) -> PropOutputs {
     let prop = propeller(&pr.p, &mut d.prop, &d.air, shaft, dt);
     if let Some((_, i)) = d.turboprop.as_mut() {
         i.torque = prop.torque;
     }
-    (hp, map_pa, prop)
+    prop
 }
 
 fn write_state(l: &mut Lane, e: &Engine, power: Power, pr: &Propeller, d: &Drive) {
@@ -215,6 +226,33 @@ pub fn prop_frame(l: &mut Lane, e: &Engine, power: Power, pr: &Propeller, dt: f6
     write_state(l, e, power, pr, &d);
     write_outputs(l, e, power, pr, hp, map_pa, &out);
     out
+}
+
+/// [`prop_frame`] on every lane of a chunk `x` of `w` lanes, lane `i`'s outputs in `out[i]`,
+/// two lanes at a time: both lanes' reads, both engines, both propellers, both write-backs.
+/// Each lane computes what [`prop_frame`] computes, in the same order; only the two lanes
+/// interleave, so that the long chains of divisions of their engines (and propellers)
+/// overlap in the processor.
+pub fn prop_frames(x: &mut [f32], w: usize, e: &Engine, power: Power, pr: &Propeller, dt: f64, out: &mut Vec<PropOutputs>) {
+    out.clear();
+    let mut i = 0;
+    while i + 1 < w {
+        let mut da = read(&Lane { x: &mut *x, w, i }, e, power, pr);
+        let mut db = read(&Lane { x: &mut *x, w, i: i + 1 }, e, power, pr);
+        let (ha, hb) = (drive_power(&mut da, power, pr, dt), drive_power(&mut db, power, pr, dt));
+        let (pa, pb) = (turn(&mut da, pr, ha.2, dt), turn(&mut db, pr, hb.2, dt));
+        for (k, d, h, p) in [(i, &da, ha, &pa), (i + 1, &db, hb, &pb)] {
+            let mut l = Lane { x: &mut *x, w, i: k };
+            write_state(&mut l, e, power, pr, d);
+            write_outputs(&mut l, e, power, pr, h.0, h.1, p);
+        }
+        out.extend([pa, pb]);
+        i += 2;
+    }
+    if i < w {
+        let mut l = Lane { x: &mut *x, w, i };
+        out.push(prop_frame(&mut l, e, power, pr, dt));
+    }
 }
 
 /// The engine's and propeller's outputs of a step, as their properties.

@@ -4,10 +4,11 @@
 //! engine and its propeller are first marched to their steady state (GetSteadyState).
 
 use crate::fdm::ir::{Engine, EngineKind, Model, Propeller};
-use crate::fdm::lane::Lane;
+use crate::fdm::lane::{for_lanes, Lane};
 use crate::fdm::mass::structural_to_body;
 use crate::fdm::piston::HP_TO_FTLBS;
 use crate::fdm::prop_drive;
+use crate::fdm::propeller::PropOutputs;
 use crate::fdm::props::b;
 use crate::fdm::rocket;
 use crate::fdm::turbine::turbine;
@@ -20,53 +21,116 @@ pub fn propulsion(l: &mut Lane, m: &Model, dt: f32, trim: bool, steady: bool) {
     let mut f = Vec3::ZERO;
     let mut mo = Vec3::ZERO;
     for e in &m.engines {
-        let (fe, me) = match (&e.kind, &e.thruster.propeller) {
-            (EngineKind::Turbine(t), None) => {
-                let thrust = turbine(l, t, &e.slots, dt, trim);
-                direct(l, e, thrust, cg)
-            }
-            (EngineKind::Rocket(r), None) => {
-                let thrust = rocket::rocket(l, r, &e.slots, dt, trim);
-                if !trim && dt > 0.0 {
-                    rocket::consume_propellant(l, m, e, r, dt);
-                }
-                let (fe, me) = direct(l, e, thrust, cg);
-                f += fe;
-                mo += me;
-                continue;
-            }
-            (EngineKind::Turbine(t), Some(prop)) => {
-                let value = turbine(l, t, &e.slots, dt, trim);
-                drive_propeller(l, e, prop_drive::Power::Turbine(value as f64), prop, steady, dt, cg)
-            }
-            (EngineKind::Piston(p), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Piston(p), prop, steady, dt, cg),
-            (EngineKind::Turboprop(t), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Turboprop(t), prop, steady, dt, cg),
-            (EngineKind::Electric(el), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Electric(el), prop, steady, dt, cg),
-            (EngineKind::Bldc(m), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Bldc(m), prop, steady, dt, cg),
-            // FGElectric through a direct thruster: the shaft power's ft·lbf/s become lbf.
-            (EngineKind::Electric(el), None) => {
-                let hp = el.power_watts * l.g(e.slots.throttle_pos) as f64 / prop_drive::WATTS_PER_HP;
-                l.s(el.power_hp, hp as f32);
-                let thrust = (hp * HP_TO_FTLBS) as f32;
-                l.s(e.slots.thrust, thrust * l.g(e.slots.reverser_angle).cos());
-                direct(l, e, thrust, cg)
-            }
-            (EngineKind::Piston(_) | EngineKind::Turboprop(_) | EngineKind::Bldc(_), None) => {
-                unreachable!("the loader gives a piston, turboprop or brushless DC engine a propeller")
-            }
-            (EngineKind::Rocket(_), Some(_)) => unreachable!("the loader refuses a rocket driving a propeller"),
-        };
+        let (fe, me) = engine(l, m, e, cg, dt, trim, steady);
         f += fe;
         mo += me;
-        if !trim && dt > 0.0 {
-            consume_fuel(l, m, e, dt);
+    }
+    finish(l, m, dt, trim, f, mo);
+}
+
+/// [`propulsion`] on every lane of a chunk `x` of `w` lanes. An engine driving a propeller
+/// outside a trim evaluation runs as [`prop_drive::prop_frames`] (every lane's engine, then
+/// every lane's propeller); every other engine lane by lane. Each lane computes what
+/// [`propulsion`] computes, in the same order: engine by engine, then the tanks' flows.
+pub fn propulsion_chunk(x: &mut [f32], w: usize, m: &Model, dt: f32, trim: bool, steady: bool) {
+    if steady || !m.engines.iter().any(|e| split(e).is_some()) {
+        for_lanes(x, w, |l| propulsion(l, m, dt, trim, steady));
+        return;
+    }
+    let mut f = vec![Vec3::ZERO; w];
+    let mut mo = vec![Vec3::ZERO; w];
+    let mut outs = Vec::with_capacity(w);
+    for e in &m.engines {
+        match split(e) {
+            Some((power, prop)) => {
+                prop_drive::prop_frames(x, w, e, power, prop, dt as f64, &mut outs);
+                for_lanes(x, w, |l| {
+                    let cg = l.v3([b::CG_X, b::CG_Y, b::CG_Z]);
+                    let (fe, me) = propeller_forces(e, &outs[l.i], cg);
+                    f[l.i] += fe;
+                    mo[l.i] += me;
+                    if !trim && dt > 0.0 {
+                        consume_fuel(l, m, e, dt);
+                    }
+                });
+            }
+            None => for_lanes(x, w, |l| {
+                let cg = l.v3([b::CG_X, b::CG_Y, b::CG_Z]);
+                let (fe, me) = engine(l, m, e, cg, dt, trim, steady);
+                f[l.i] += fe;
+                mo[l.i] += me;
+            }),
         }
     }
+    for_lanes(x, w, |l| {
+        let (fi, moi) = (f[l.i], mo[l.i]);
+        finish(l, m, dt, trim, fi, moi);
+    });
+}
+
+/// The power of an engine that drives a propeller through [`prop_drive::prop_frame`], and
+/// the propeller (a turbine's output goes through the turbine kernel first: none).
+fn split(e: &Engine) -> Option<(prop_drive::Power<'_>, &Propeller)> {
+    let prop = e.thruster.propeller.as_ref()?;
+    let power = match &e.kind {
+        EngineKind::Piston(p) => prop_drive::Power::Piston(p),
+        EngineKind::Turboprop(t) => prop_drive::Power::Turboprop(t),
+        EngineKind::Electric(el) => prop_drive::Power::Electric(el),
+        EngineKind::Bldc(m) => prop_drive::Power::Bldc(m),
+        EngineKind::Turbine(_) | EngineKind::Rocket(_) => return None,
+    };
+    Some((power, prop))
+}
+
+/// The tanks' external flows (outside a trim) and the summed engine forces and moments.
+fn finish(l: &mut Lane, m: &Model, dt: f32, trim: bool, f: Vec3, mo: Vec3) {
     if !trim && dt > 0.0 {
         external_flows(l, m, dt);
     }
     l.set_v3([b::FBX_PROP, b::FBY_PROP, b::FBZ_PROP], f);
     l.set_v3([b::L_PROP, b::M_PROP, b::N_PROP], mo);
+}
+
+/// One engine of one lane: its body force and moment about the CG `cg`, its fuel (or
+/// propellant) drawn outside a trim.
+fn engine(l: &mut Lane, m: &Model, e: &Engine, cg: Vec3, dt: f32, trim: bool, steady: bool) -> (Vec3, Vec3) {
+    let (fe, me) = match (&e.kind, &e.thruster.propeller) {
+        (EngineKind::Turbine(t), None) => {
+            let thrust = turbine(l, t, &e.slots, dt, trim);
+            direct(l, e, thrust, cg)
+        }
+        (EngineKind::Rocket(r), None) => {
+            let thrust = rocket::rocket(l, r, &e.slots, dt, trim);
+            if !trim && dt > 0.0 {
+                rocket::consume_propellant(l, m, e, r, dt);
+            }
+            return direct(l, e, thrust, cg);
+        }
+        (EngineKind::Turbine(t), Some(prop)) => {
+            let value = turbine(l, t, &e.slots, dt, trim);
+            drive_propeller(l, e, prop_drive::Power::Turbine(value as f64), prop, steady, dt, cg)
+        }
+        (EngineKind::Piston(p), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Piston(p), prop, steady, dt, cg),
+        (EngineKind::Turboprop(t), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Turboprop(t), prop, steady, dt, cg),
+        (EngineKind::Electric(el), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Electric(el), prop, steady, dt, cg),
+        (EngineKind::Bldc(m), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Bldc(m), prop, steady, dt, cg),
+        // FGElectric through a direct thruster: the shaft power's ft·lbf/s become lbf.
+        (EngineKind::Electric(el), None) => {
+            let hp = el.power_watts * l.g(e.slots.throttle_pos) as f64 / prop_drive::WATTS_PER_HP;
+            l.s(el.power_hp, hp as f32);
+            let thrust = (hp * HP_TO_FTLBS) as f32;
+            l.s(e.slots.thrust, thrust * l.g(e.slots.reverser_angle).cos());
+            direct(l, e, thrust, cg)
+        }
+        (EngineKind::Piston(_) | EngineKind::Turboprop(_) | EngineKind::Bldc(_), None) => {
+            unreachable!("the loader gives a piston, turboprop or brushless DC engine a propeller")
+        }
+        (EngineKind::Rocket(_), Some(_)) => unreachable!("the loader refuses a rocket driving a propeller"),
+    };
+    if !trim && dt > 0.0 {
+        consume_fuel(l, m, e, dt);
+    }
+    (fe, me)
 }
 
 /// FGTank::Calculate's transfer: each tank's `external-flow-rate-pps` drains it (negative)
@@ -102,6 +166,11 @@ fn drive_propeller(l: &mut Lane, e: &Engine, power: prop_drive::Power, prop: &Pr
         prop_drive::steady_state(l, e, power, prop);
     }
     let out = prop_drive::prop_frame(l, e, power, prop, dt as f64);
+    propeller_forces(e, &out, cg)
+}
+
+/// A propeller's body force and its moment about the CG `cg` from its outputs.
+fn propeller_forces(e: &Engine, out: &PropOutputs, cg: Vec3) -> (Vec3, Vec3) {
     let loc = e.thruster.location;
     let fe = out.force.as_vec3();
     let acting = Vec3::new(loc[0] as f32, (loc[1] + out.acting_shift[0]) as f32, (loc[2] + out.acting_shift[1]) as f32);

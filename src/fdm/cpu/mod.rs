@@ -265,7 +265,7 @@ fn run_frame_with(m: &Model, x: &mut [f32], w: usize, mode: Mode, seed: u32, o: 
     for_lanes(x, w, |l| mass::mass_balance(l, &m.mass, &m.tanks, m.buoyancy.totals));
     for_lanes(x, w, |l| aux::auxiliary(l, &m.metrics, o));
     ops::run(&m.propulsion_fns, x, w, &ctx);
-    for_lanes(x, w, |l| propulsion::propulsion(l, m, mode.dt, mode.dt == 0.0, mode.trimming));
+    propulsion::propulsion_chunk(x, w, m, mode.dt, mode.dt == 0.0, mode.trimming);
     for_lanes(x, w, forces::lift_coefficient);
     ops::run(&m.aero_fns, x, w, &ctx);
     for_lanes(x, w, |l| {
