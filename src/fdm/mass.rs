@@ -125,6 +125,103 @@ pub fn mass_balance(l: &mut Lane, mb: &MassBalance, tanks: &[Tank], gas: Option<
         let i = g.inertia;
         j = add6(j, Inertia6 { d: l.v3([i[0], i[1], i[2]]), o: l.v3([i[3], i[4], i[5]]) });
     }
+    write_mass(l, weight, cg, j, fuel);
+}
+
+/// [`mass_balance`] on every lane of a chunk `x` of `w` lanes, one term at a time over all
+/// lanes (the tanks, the empty aircraft, each point mass, the gas, the inverse), so that
+/// each step is a short loop over independent lanes. Every lane computes exactly what
+/// [`mass_balance`] computes, with the same operations in the same order.
+pub fn mass_balance_chunk(x: &mut [f32], w: usize, mb: &MassBalance, tanks: &[Tank], gas: Option<GasTotals>) {
+    const N: usize = 64;
+    if w > N || x.len() < b::COUNT as usize * w {
+        crate::fdm::lane::for_lanes(x, w, |l| mass_balance(l, mb, tanks, gas));
+        return;
+    }
+    let f = |v: [f64; 3]| Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32);
+    fn col(x: &[f32], s: u32, w: usize) -> &[f32] {
+        &x[s as usize * w..s as usize * w + w]
+    }
+    let v3 = |x: &[f32], s: [u32; 3], i: usize| Vec3::new(x[s[0] as usize * w + i], x[s[1] as usize * w + i], x[s[2] as usize * w + i]);
+    let cg_old: [Vec3; N] = std::array::from_fn(|i| if i < w { v3(x, [b::CG_X, b::CG_Y, b::CG_Z], i) } else { Vec3::ZERO });
+    // Tanks, with last frame's CG.
+    let mut tw = [0.0f32; N];
+    let mut fuel = [0.0f32; N];
+    let mut tm = [Vec3::ZERO; N];
+    let mut tj = [Inertia6::default(); N];
+    for t in tanks {
+        let contents = col(x, t.contents, w);
+        let loc = f(t.location);
+        for i in 0..w {
+            let c = contents[i];
+            tw[i] += c;
+            tm[i] += c * loc;
+            tj[i] = add6(tj[i], point_inertia(c * LB_TO_SLUG, structural_to_body(loc, cg_old[i])));
+            tj[i].d += tank_own_inertia(t.inertia, c);
+            if !t.oxidizer {
+                fuel[i] += c;
+            }
+        }
+    }
+    let empty = mb.empty_weight as f32;
+    let ecg = f(mb.empty_cg);
+    let mut weight = [0.0f32; N];
+    let mut moment = [Vec3::ZERO; N];
+    for i in 0..w {
+        weight[i] = empty + tw[i];
+        moment[i] = empty * ecg + tm[i];
+    }
+    for pm in &mb.point_masses {
+        let pw = col(x, pm.weight, w);
+        for i in 0..w {
+            weight[i] += pw[i];
+            moment[i] += pw[i] * v3(x, pm.location, i);
+        }
+    }
+    if let Some(g) = gas {
+        let gm = col(x, g.mass, w);
+        for i in 0..w {
+            weight[i] += gm[i] * crate::fdm::ir::buoyancy::SLUG_TO_LB as f32;
+            moment[i] += v3(x, g.moment, i);
+        }
+    }
+    let cg: [Vec3; N] = std::array::from_fn(|i| moment[i] / weight[i]);
+    let bi = mb.base_inertia;
+    let base = Inertia6 {
+        d: Vec3::new(bi[0][0] as f32, bi[1][1] as f32, bi[2][2] as f32),
+        o: Vec3::new(bi[0][1] as f32, bi[0][2] as f32, bi[1][2] as f32),
+    };
+    let mut j = [base; N];
+    for i in 0..w {
+        j[i] = add6(j[i], point_inertia(empty * LB_TO_SLUG, structural_to_body(ecg, cg[i])));
+    }
+    for pm in &mb.point_masses {
+        let pw = col(x, pm.weight, w);
+        let o = pm.own_inertia;
+        let own = Inertia6 { d: Vec3::new(o[0][0] as f32, o[1][1] as f32, o[2][2] as f32), o: Vec3::ZERO };
+        for i in 0..w {
+            j[i] = add6(j[i], point_inertia(pw[i] * LB_TO_SLUG, structural_to_body(v3(x, pm.location, i), cg[i])));
+            j[i] = add6(j[i], own);
+        }
+    }
+    for i in 0..w {
+        j[i] = add6(j[i], tj[i]);
+    }
+    if let Some(g) = gas {
+        let gi = g.inertia;
+        for i in 0..w {
+            j[i] = add6(j[i], Inertia6 { d: v3(x, [gi[0], gi[1], gi[2]], i), o: v3(x, [gi[3], gi[4], gi[5]], i) });
+        }
+    }
+    for i in 0..w {
+        let mut l = crate::fdm::lane::Lane { x: &mut *x, w, i };
+        write_mass(&mut l, weight[i], cg[i], j[i], fuel[i]);
+    }
+}
+
+/// Writes the weight, mass, CG, inertia, its inverse and the fuel of a lane.
+#[inline]
+fn write_mass(l: &mut Lane, weight: f32, cg: Vec3, j: Inertia6, fuel: f32) {
     l.s(b::WEIGHT, weight);
     l.s(b::MASS, weight * LB_TO_SLUG);
     l.set_v3([b::CG_X, b::CG_Y, b::CG_Z], cg);

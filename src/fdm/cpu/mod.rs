@@ -262,7 +262,7 @@ fn run_frame_with(m: &Model, x: &mut [f32], w: usize, mode: Mode, seed: u32, o: 
         x.copy_within(cmd * w..(cmd + 1) * w, pos * w);
     }
     ops::run(&m.fcs, x, w, &ctx);
-    for_lanes(x, w, |l| mass::mass_balance(l, &m.mass, &m.tanks, m.buoyancy.totals));
+    mass::mass_balance_chunk(x, w, &m.mass, &m.tanks, m.buoyancy.totals);
     for_lanes(x, w, |l| aux::auxiliary(l, &m.metrics, o));
     ops::run(&m.propulsion_fns, x, w, &ctx);
     propulsion::propulsion_chunk(x, w, m, mode.dt, mode.dt == 0.0, mode.trimming);
