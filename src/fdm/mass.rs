@@ -209,8 +209,8 @@ pub fn mass_balance_chunk(x: &mut [f32], w: usize, mb: &MassBalance, tanks: &[Ta
     }
     if let Some(g) = gas {
         let gi = g.inertia;
-        for i in 0..w {
-            j[i] = add6(j[i], Inertia6 { d: v3(x, [gi[0], gi[1], gi[2]], i), o: v3(x, [gi[3], gi[4], gi[5]], i) });
+        for (i, ji) in j.iter_mut().enumerate().take(w) {
+            *ji = add6(*ji, Inertia6 { d: v3(x, [gi[0], gi[1], gi[2]], i), o: v3(x, [gi[3], gi[4], gi[5]], i) });
         }
     }
     for i in 0..w {
