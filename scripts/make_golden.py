@@ -51,6 +51,7 @@ AT_IC = [
     ("C130-descent", "C130", ["--altitude-ft", "10000", "--mach", "0.35", "--gamma-deg", "-5.798",
                               "--init-prop", "gear/gear-cmd-norm=0"]),
     ("B17-3500", "B17", ["--altitude-ft", "3500", "--vc-kts", "120", "--init-prop", "gear/gear-cmd-norm=0"]),
+    ("pc7-descent", "pc7", ["--altitude-ft", "10000", "--vc-kts", "120", "--gamma-deg", "-7.8302"]),
 ]
 # Cases with their own controls: (golden dir, aircraft, ft, Mach, rows (t, elevator, throttle of
 # engine 0)). global5000-asym: engine 0 to 0.95 from the trim, elevator -0.03 at 15 s (the

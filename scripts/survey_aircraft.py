@@ -303,6 +303,18 @@ OVERRIDES = {
              "propulsion/set-running the Merlin stays at 0 rpm: a power-off glide at 130 kt CAS "
              "at the angle where drag balances gravity (solved from JSBSim's accelerations, as "
              "for the gliders), α 4.27°, pitch trim -0.59"),
+    "fokker50": ({"altitude_ft": 10000.0, "vc_kts": 150.0, "gamma_deg": -8.9611},
+                 "its EEC writes fcs/throttle-cmd-norm from FlightGear's throttle levers (host "
+                 "properties, held at 0 here: idle), so the trim's throttle has no authority: a "
+                 "descent at 150 kt CAS, propellers windmilling, at the angle where drag balances "
+                 "gravity (solved with ftma's trim, u-dot against γ by the secant method; "
+                 "JSBSim's full trim converges there), α 0.90°, pitch trim -0.33"),
+    "pc7": ({"altitude_ft": 10000.0, "vc_kts": 120.0, "gamma_deg": -7.8302},
+            "a PT6A modelled as a turbine_engine driving a propeller, as the C130's: JSBSim hands "
+            "the turbine's thrust to the propeller as power, so in the trim the propeller makes "
+            "about 5 lbf and the throttle has no authority; a descent at 120 kt CAS at the angle "
+            "where drag balances gravity (solved with ftma's trim, u-dot against γ by the secant "
+            "method; JSBSim's full trim converges there), α 1.32°, pitch trim -0.17"),
     "B17": ({"altitude_ft": 3500.0, "vc_kts": 120.0, "init_props": GEAR_UP},
             "propulsion/set-running sets full-rich mixture, at which the R-1820s make ≈ 530 of "
             "their 1,200 hp (≈ 140 hp at 10,000 ft), so the B-17's 150-160 kt cruise is out of "
@@ -857,7 +869,14 @@ NOTES = {
         "agree to 1e-4° in α; from there the divergence grows with an e-folding time of about 0.3 s, "
         "so any f32/f64 rounding difference decides the departure time. The trims agree (Δα 1.6e-5°).",
     },
-    "own": {},
+    "own": {
+        "pc7": "its throttle has no effect in the trim (the turbine's thrust value drives the "
+        "propeller: 5.428 lbf at any setting, in both programs), so each trim leaves it where its "
+        "solver does: ftma where it starts, 0.5, JSBSim at its maximum, 1.0 (FGTrim tries the "
+        "throttle axis before the other axes bring u-dot within tolerance). The trims otherwise "
+        "agree (Δα 8.7e-5°, Δpitch trim 5.4e-6) and the 30 s flight, which starts from JSBSim's "
+        "throttle in both, is within every tolerance; the throttle's difference alone fails it.",
+    },
 }
 
 COND_TITLE = {"own": "each aircraft's own condition", "fixed": f"{int(ALT_FT):,} ft / Mach {MACH}"}

@@ -205,12 +205,16 @@ pub fn trim(batch: &mut Batch, inst: usize, ic: &InitialCondition, mode: TrimMod
     // not run while the trim suspends the integration) is left out with its axis, as
     // JSBSim's trim skips a control it cannot move: the trim then holds only if u-dot is
     // already within its tolerance (a glide at its equilibrium angle).
+    // So is one whose range ends differ but which has no effect where the trim starts
+    // (FGTrim's checkLimits finds no sign change there either: a turbine driving a propeller
+    // whose trim-frame thrust does not move with a throttle step, as the pc7's).
     let throttle_frozen = {
-        let (mut lo, mut hi) = (x.clone(), x.clone());
+        let (mut lo, mut hi, mut step) = (x.clone(), x.clone(), x.clone());
         lo[1] = 0.0;
         hi[1] = 1.0;
-        let rs = eval(&mut work, &[lo, hi]);
-        (0..n).all(|i| rs[0][i] == rs[1][i])
+        step[1] += steps[1];
+        let rs = eval(&mut work, &[lo, hi, x.clone(), step]);
+        (0..n).all(|i| rs[0][i] == rs[1][i]) || (0..n).all(|i| (rs[2][i] - rs[3][i]).abs() * 1e9 <= tol[i])
     };
     let active: Vec<usize> = (0..n).filter(|&k| !(k == 1 && throttle_frozen)).collect();
     let m = active.len();

@@ -39,11 +39,14 @@ fn ftma_trim_at(ic: AircraftIc) -> serde_json::Value {
 /// after set-running) alternate from one march to the next, and JSBSim's trim marches once
 /// per engine after each throttle setting; the C130's turbines spool up in set-running's march
 /// with their propellers; the B17's manifold pressure starts from JSBSim's load-time ambient,
-/// which sets where its governors' cycle ends.
+/// which sets where its governors' cycle ends. The pc7 (gear as loaded) trims only where ftma's
+/// trim leaves out a throttle with no effect at its start, as JSBSim's does: its PT6A drives
+/// a propeller through the turbine's thrust value, about 5 lbf in a trim frame.
 const AT_IC: &[(&str, &str, f32, ftma::Speed, f32)] = &[
     ("L410-glide", "L410", 10000.0, ftma::Speed::Mach(0.25), -6.6523),
     ("C130-descent", "C130", 10000.0, ftma::Speed::Mach(0.35), -5.798),
     ("B17-3500", "B17", 3500.0, ftma::Speed::VcKts(120.0), 0.0),
+    ("pc7-descent", "pc7", 10000.0, ftma::Speed::VcKts(120.0), -7.8302),
 ];
 
 fn at_ic(aircraft: &str, altitude_ft: f32, speed: ftma::Speed, gamma_deg: f32) -> AircraftIc {
@@ -54,7 +57,9 @@ fn at_ic(aircraft: &str, altitude_ft: f32, speed: ftma::Speed, gamma_deg: f32) -
         ftma::Speed::VtFps(v) => (ic.mach, ic.vt_fps) = (None, Some(v)),
     }
     ic.gamma_deg = gamma_deg;
-    ic.init_prop = vec!["gear/gear-cmd-norm=0".into()];
+    if aircraft != "pc7" {
+        ic.init_prop = vec!["gear/gear-cmd-norm=0".into()];
+    }
     ic
 }
 
@@ -67,9 +72,13 @@ fn propeller_trims_at_their_own_conditions_match_jsbsim_golden() {
     for (dir, ac, alt, speed, gamma) in AT_IC {
         let jsb: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(golden(dir, "trim.json")).unwrap()).unwrap();
         let ours = ftma_trim_at(at_ic(ac, *alt, *speed, *gamma));
-        bad.extend(check_trim(dir, &ours, &jsb));
+        // The pc7's throttle has no effect in the trim (the same thrust at any setting, checked
+        // below): JSBSim's solver leaves it at its maximum, 1.0, ftma where it starts, 0.5, so
+        // the throttle itself is not compared for it (the survey counts it as not matching).
+        let inert = *ac == "pc7";
+        bad.extend(check_trim(dir, &ours, &jsb).into_iter().filter(|m| !(inert && m.contains("throttle differs"))));
         // The thrust at the trim, per engine: the L410's 0 lbf, the C130's ≈ 20 lbf, the B17's
-        // ≈ 912 lbf (a governor cycle's end, not the propeller's own steady state).
+        // ≈ 912 lbf (a governor cycle's end, not the propeller's own steady state), the pc7's ≈ 5.
         let (t, tj) = (ours["thrust_lbs"][0].as_f64().unwrap(), jsb["thrust_lbs"][0].as_f64().unwrap());
         eprintln!("{dir}: thrust {t:.3} lbf, JSBSim {tj:.3} lbf");
         if (t - tj).abs() > 0.01 * tj.abs().max(10.0) {
