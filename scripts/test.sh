@@ -9,4 +9,10 @@ source scripts/env.sh
 if [ -z "${XDG_RUNTIME_DIR:-}${WAYLAND_DISPLAY:-}${DISPLAY:-}" ]; then export NODEVICE_SELECT="${NODEVICE_SELECT:-1}"; fi
 cargo fmt --all -- --check
 cargo clippy --release --all-targets -- -D warnings
+cargo clippy --release -p ftma-python -- -D warnings
 cargo test --release "$@"
+# The Python package (python/): built by maturin and installed into the oracle venv, then its
+# tests, against the binary just built and the jsbsim package's aircraft.
+"$FTMA_PYTHON" -m pip install --quiet --disable-pip-version-check ./python pytest
+JSBSIM_ROOT="${JSBSIM_ROOT:-$("$FTMA_PYTHON" -c 'import jsbsim; print(jsbsim.get_default_root_dir())')}" \
+  FTMA_BIN="$PWD/target/release/ftma" "$FTMA_PYTHON" -m pytest -q python/tests
