@@ -464,6 +464,26 @@ pub struct AircraftIc {
     pub init_prop: Vec<String>,
 }
 
+impl AircraftIc {
+    /// `aircraft` (a name under the JSBSim root, or a path) level at `altitude_ft` (ft) and
+    /// `mach`, heading north over 0°/0°, the default JSBSim root, no init props.
+    pub fn level(aircraft: impl Into<String>, altitude_ft: f32, mach: f32) -> Self {
+        AircraftIc {
+            aircraft: aircraft.into(),
+            jsbsim_root: None,
+            altitude_ft,
+            mach: Some(mach),
+            vc_kts: None,
+            vt_fps: None,
+            lat_deg: 0.0,
+            lon_deg: 0.0,
+            heading_deg: 0.0,
+            gamma_deg: 0.0,
+            init_prop: vec![],
+        }
+    }
+}
+
 #[derive(Debug, Clone, Args)]
 pub struct TrimArgs {
     #[command(flatten)]

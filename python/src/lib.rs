@@ -88,19 +88,7 @@ impl Fleet {
         if n == 0 {
             return Err(PyValueError::new_err("n must be at least 1"));
         }
-        let ic = AircraftIc {
-            aircraft,
-            jsbsim_root,
-            altitude_ft: 8000.0,
-            mach: Some(0.6),
-            vc_kts: None,
-            vt_fps: None,
-            lat_deg: 0.0,
-            lon_deg: 0.0,
-            heading_deg: 0.0,
-            gamma_deg: 0.0,
-            init_prop: vec![],
-        };
+        let ic = AircraftIc { jsbsim_root, ..AircraftIc::level(aircraft, 8000.0, 0.6) };
         let (one, _) = py.allow_threads(|| ftma::commands::aircraft_start::start(&ic, TrimChoice::None)).map_err(py_err)?;
         let mut batch = Batch::new(one.model.clone(), n);
         Self::fill(&mut batch, &one.lane_state(0));

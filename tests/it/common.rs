@@ -36,19 +36,7 @@ pub const CASES: &[(&str, &str, f32, f32)] = &[
 /// The command line's initial condition for `aircraft` (a name under the JSBSim root) level
 /// at `altitude_ft` and `mach`, heading north at 0°/0°, no init props.
 pub fn aircraft_ic(aircraft: &str, altitude_ft: f32, mach: f32) -> ftma::cli::AircraftIc {
-    ftma::cli::AircraftIc {
-        aircraft: aircraft.into(),
-        jsbsim_root: None,
-        altitude_ft,
-        mach: Some(mach),
-        vc_kts: None,
-        vt_fps: None,
-        lat_deg: 0.0,
-        lon_deg: 0.0,
-        heading_deg: 0.0,
-        gamma_deg: 0.0,
-        init_prop: vec![],
-    }
+    ftma::cli::AircraftIc::level(aircraft, altitude_ft, mach)
 }
 
 /// `--config configs/smoke.toml` with `--set` for each of `sets`.
