@@ -1,14 +1,15 @@
 //! ftma's batched flight-dynamics executor for Python (`ftma.Fleet`): `n` instances of one
 //! JSBSim-format aircraft flown together on the CPU executor, read and written by JSBSim
 //! property name with JSBSim's meanings (a bare indexed name is index 0; `name[*]` is every
-//! index), numpy arrays in and out, the GIL released while flying. Errors are Python
+//! index), numpy arrays in and out, the GIL released while flying, whole states snapshot and
+//! restored (a reset without a re-trim). Errors are Python
 //! exceptions naming the property, file or value; a refused call changes nothing.
 
 use ftma::cli::{AircraftIc, TrimChoice};
 use ftma::fdm::cpu::{Batch, Mode, DT};
 use ftma::fdm::ir::Slot;
 use ftma::fdm::props::b;
-use numpy::{PyArray1, PyReadonlyArray1};
+use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::{PyKeyError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -183,6 +184,44 @@ impl Fleet {
     fn step(&mut self, py: Python<'_>, frames: usize) {
         let batch = &mut self.batch;
         py.allow_threads(|| batch.run(frames, Mode::RUN));
+    }
+
+    /// Every instance's whole state (every slot, the executor's float32 values) as an
+    /// `(n, slots)` float32 array: a copy, for `restore`.
+    fn snapshot<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let rows: Vec<Vec<f32>> = (0..self.batch.n).map(|i| self.batch.lane_state(i)).collect();
+        Ok(PyArray2::from_vec2(py, &rows)?)
+    }
+
+    /// Puts the instances back in the state of `snapshot` (from `snapshot()` of a fleet of
+    /// the same aircraft and size): all of them, or those where the boolean array `mask` (of
+    /// length `n`) is true. A snapshot of another shape or dtype, or a bad mask, raises and
+    /// changes nothing.
+    #[pyo3(signature = (snapshot, mask=None))]
+    fn restore(&mut self, snapshot: &Bound<'_, PyAny>, mask: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
+        let (n, slots) = (self.batch.n, self.batch.model.n_slots());
+        let snap: PyReadonlyArray2<'_, f32> =
+            snapshot.extract().map_err(|_| PyTypeError::new_err("snapshot: expected the float32 (n, slots) array snapshot() returns"))?;
+        let a = snap.as_array();
+        if a.shape() != [n, slots] {
+            return Err(PyValueError::new_err(format!("snapshot: shape {:?}, this fleet's is [{n}, {slots}]", a.shape())));
+        }
+        let keep: Vec<bool> = match mask {
+            None => vec![true; n],
+            Some(m) => {
+                let m: PyReadonlyArray1<'_, bool> = m.extract().map_err(|_| PyTypeError::new_err("mask: expected a 1-D boolean array"))?;
+                let m = m.as_array().to_vec();
+                if m.len() != n {
+                    return Err(PyValueError::new_err(format!("mask: {} values for a fleet of {n}", m.len())));
+                }
+                m
+            }
+        };
+        for (i, _) in keep.iter().enumerate().filter(|(_, &k)| k) {
+            let row: Vec<f32> = a.row(i).to_vec();
+            self.batch.set_lane_state(i, &row);
+        }
+        Ok(())
     }
 
     /// The instances whose state is no longer finite.

@@ -119,3 +119,40 @@ def test_properties_and_shape():
     assert fleet.dt == pytest.approx(1 / 120)
     v = fleet.get("position/h-sl-ft")
     assert v.dtype == np.float64 and v.shape == (5,)
+
+
+@needs_jsbsim
+def test_a_restored_snapshot_flies_again_bit_for_bit():
+    fleet = ftma.Fleet("c172p", 4)
+    fleet.trim(altitude_ft=2000, mach=0.141)
+    fleet.set("fcs/elevator-cmd-norm", np.array([-0.04, -0.02, 0.02, 0.04]))
+    snap = fleet.snapshot()
+    assert snap.dtype == np.float32 and snap.shape == (4, len(snap[0]))
+    fleet.step(120)
+    first = fleet.snapshot()
+    assert not np.array_equal(first, snap)
+    fleet.restore(snap)
+    assert np.array_equal(fleet.snapshot(), snap)
+    fleet.step(120)
+    assert np.array_equal(fleet.snapshot(), first), "a restored fleet flies as before, bit for bit"
+    # A mask restores some instances only.
+    fleet.restore(snap, mask=np.array([False, True, False, False]))
+    now = fleet.snapshot()
+    assert np.array_equal(now[1], snap[1]) and np.array_equal(now[0], first[0])
+
+
+@needs_jsbsim
+def test_a_bad_snapshot_or_mask_raises_and_changes_nothing():
+    fleet = ftma.Fleet("c172p", 3)
+    snap = fleet.snapshot()
+    fleet.step(12)
+    after = fleet.snapshot()
+    with pytest.raises(ValueError, match="shape"):
+        fleet.restore(snap[:2])
+    with pytest.raises(TypeError, match="float32"):
+        fleet.restore(snap.astype(np.float64))
+    with pytest.raises(ValueError, match="2 values for a fleet of 3"):
+        fleet.restore(snap, mask=np.array([True, False]))
+    with pytest.raises(TypeError, match="boolean"):
+        fleet.restore(snap, mask=np.array([1, 0, 1]))
+    assert np.array_equal(fleet.snapshot(), after)
