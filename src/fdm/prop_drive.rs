@@ -297,10 +297,21 @@ fn march_to_steady_state(l: &mut Lane, e: &Engine, power: Power, pr: &Propeller,
             i.throttle = throttle;
         }
     }
+    let outputs = settle(&mut d, pr, || power);
+    write_state(l, e, power, pr, &d);
+    if let Some((hp, map_pa, out)) = outputs {
+        write_outputs(l, e, power, pr, hp, map_pa, &out);
+    }
+}
+
+/// GetSteadyState's march of one engine and its propeller: 0.5 s steps, each driven by the
+/// power `power` gives for it, until the thrust holds to [`STEADY_TOL`] for more than
+/// [`STEADY_HOLD`] steps (at most [`STEADY_MAX`]); the last step's outputs.
+fn settle<'a>(d: &mut Drive, pr: &Propeller, mut power: impl FnMut() -> Power<'a>) -> Option<(f64, f64, PropOutputs)> {
     let (mut last, mut steady_count) = (0.0f64, 0u32);
     let mut outputs = None;
     for _ in 0..STEADY_MAX {
-        let (hp, map_pa, out) = step(&mut d, power, pr, STEADY_DT);
+        let (hp, map_pa, out) = step(d, power(), pr, STEADY_DT);
         let thrust = out.thrust;
         outputs = Some((hp, map_pa, out));
         if (last - thrust).abs() < STEADY_TOL {
@@ -313,10 +324,7 @@ fn march_to_steady_state(l: &mut Lane, e: &Engine, power: Power, pr: &Propeller,
         }
         last = thrust;
     }
-    write_state(l, e, power, pr, &d);
-    if let Some((hp, map_pa, out)) = outputs {
-        write_outputs(l, e, power, pr, hp, map_pa, &out);
-    }
+    outputs
 }
 
 /// JSBSim's InitRunning for a piston engine: both magnetos on, the propeller at twice idle
@@ -360,23 +368,7 @@ pub fn init_running_turbine(l: &mut Lane, e: &Engine, t: &TurbineParams, pr: &Pr
     l.s(s.spooled, 1.0);
     l.s(s.throttle_pos, 1.0);
     let mut d = read(l, e, Power::Turbine(0.0), pr);
-    let (mut last, mut steady_count) = (0.0f64, 0u32);
-    let mut outputs = None;
-    for _ in 0..STEADY_MAX {
-        let value = crate::fdm::turbine::turbine(l, t, s, STEADY_DT as f32, false) as f64;
-        let (hp, map_pa, out) = step(&mut d, Power::Turbine(value), pr, STEADY_DT);
-        let thrust = out.thrust;
-        outputs = Some((hp, map_pa, out));
-        if (last - thrust).abs() < STEADY_TOL {
-            steady_count += 1;
-            if steady_count > STEADY_HOLD {
-                break;
-            }
-        } else {
-            steady_count = 0;
-        }
-        last = thrust;
-    }
+    let outputs = settle(&mut d, pr, || Power::Turbine(crate::fdm::turbine::turbine(l, t, s, STEADY_DT as f32, false) as f64));
     write_state(l, e, Power::Turbine(0.0), pr, &d);
     if let Some((hp, map_pa, out)) = outputs {
         write_outputs(l, e, Power::Turbine(0.0), pr, hp, map_pa, &out);

@@ -14,28 +14,29 @@ use crate::fdm::rocket;
 use crate::fdm::turbine::turbine;
 use glam::Vec3;
 
-/// Runs Propulsion (after its functions) for one lane: `trim` is a dt-0 pass (run_ic's or a
-/// trim evaluation's), `trimming` JSBSim's trim status (a trim evaluation), and `steady`
-/// marches the propeller engines to their steady state first (GetSteadyState).
-pub fn propulsion(l: &mut Lane, m: &Model, dt: f32, trim: bool, trimming: bool, steady: bool) {
+/// Runs Propulsion (after its functions) for one lane with time step `dt` (s; 0 in run_ic's
+/// pass and a trim evaluation's): `trimming` is JSBSim's trim status (a trim evaluation), and
+/// `steady` (a trim frame) marches the propeller engines to their steady state first
+/// (GetSteadyState).
+pub fn propulsion(l: &mut Lane, m: &Model, dt: f32, trimming: bool, steady: bool) {
     let cg = l.v3([b::CG_X, b::CG_Y, b::CG_Z]);
     let mut f = Vec3::ZERO;
     let mut mo = Vec3::ZERO;
     for e in &m.engines {
-        let (fe, me) = engine(l, m, e, cg, dt, trim, trimming, steady);
+        let (fe, me) = engine(l, m, e, cg, dt, trimming, steady);
         f += fe;
         mo += me;
     }
-    finish(l, m, dt, trim, f, mo);
+    finish(l, m, dt, f, mo);
 }
 
 /// [`propulsion`] on every lane of a chunk `x` of `w` lanes. An engine driving a propeller
 /// outside a trim evaluation runs as [`prop_drive::prop_frames`] (every lane's engine, then
 /// every lane's propeller); every other engine lane by lane. Each lane computes what
 /// [`propulsion`] computes, in the same order: engine by engine, then the tanks' flows.
-pub fn propulsion_chunk(x: &mut [f32], w: usize, m: &Model, dt: f32, trim: bool, trimming: bool, steady: bool) {
-    if trimming || steady || !m.engines.iter().any(|e| split(e).is_some()) {
-        for_lanes(x, w, |l| propulsion(l, m, dt, trim, trimming, steady));
+pub fn propulsion_chunk(x: &mut [f32], w: usize, m: &Model, dt: f32, trimming: bool, steady: bool) {
+    if trimming || !m.engines.iter().any(|e| split(e).is_some()) {
+        for_lanes(x, w, |l| propulsion(l, m, dt, trimming, steady));
         return;
     }
     let mut f = vec![Vec3::ZERO; w];
@@ -56,7 +57,7 @@ pub fn propulsion_chunk(x: &mut [f32], w: usize, m: &Model, dt: f32, trim: bool,
             }
             None => for_lanes(x, w, |l| {
                 let cg = l.v3([b::CG_X, b::CG_Y, b::CG_Z]);
-                let (fe, me) = engine(l, m, e, cg, dt, trim, trimming, steady);
+                let (fe, me) = engine(l, m, e, cg, dt, trimming, steady);
                 f[l.i] += fe;
                 mo[l.i] += me;
             }),
@@ -64,7 +65,7 @@ pub fn propulsion_chunk(x: &mut [f32], w: usize, m: &Model, dt: f32, trim: bool,
     }
     for_lanes(x, w, |l| {
         let (fi, moi) = (f[l.i], mo[l.i]);
-        finish(l, m, dt, trim, fi, moi);
+        finish(l, m, dt, fi, moi);
     });
 }
 
@@ -83,8 +84,8 @@ fn split(e: &Engine) -> Option<(prop_drive::Power<'_>, &Propeller)> {
 }
 
 /// The tanks' external flows (outside a trim) and the summed engine forces and moments.
-fn finish(l: &mut Lane, m: &Model, dt: f32, trim: bool, f: Vec3, mo: Vec3) {
-    if !trim && dt > 0.0 {
+fn finish(l: &mut Lane, m: &Model, dt: f32, f: Vec3, mo: Vec3) {
+    if dt > 0.0 {
         external_flows(l, m, dt);
     }
     l.set_v3([b::FBX_PROP, b::FBY_PROP, b::FBZ_PROP], f);
@@ -94,8 +95,8 @@ fn finish(l: &mut Lane, m: &Model, dt: f32, trim: bool, f: Vec3, mo: Vec3) {
 /// One engine of one lane: its body force and moment about the CG `cg`, its fuel drawn (and
 /// its starved flag set) in every frame but a trim evaluation's, a rocket's propellant in
 /// every frame with a time step.
-#[allow(clippy::too_many_arguments)]
-fn engine(l: &mut Lane, m: &Model, e: &Engine, cg: Vec3, dt: f32, trim: bool, trimming: bool, steady: bool) -> (Vec3, Vec3) {
+fn engine(l: &mut Lane, m: &Model, e: &Engine, cg: Vec3, dt: f32, trimming: bool, steady: bool) -> (Vec3, Vec3) {
+    let trim = dt == 0.0;
     let (fe, me) = match (&e.kind, &e.thruster.propeller) {
         (EngineKind::Turbine(t), None) => {
             let thrust = turbine(l, t, &e.slots, dt, trim);
@@ -103,7 +104,7 @@ fn engine(l: &mut Lane, m: &Model, e: &Engine, cg: Vec3, dt: f32, trim: bool, tr
         }
         (EngineKind::Rocket(r), None) => {
             let thrust = rocket::rocket(l, r, &e.slots, dt, trim);
-            if !trim && dt > 0.0 {
+            if !trim {
                 rocket::consume_propellant(l, m, e, r, dt);
             }
             return direct(l, e, thrust, cg);

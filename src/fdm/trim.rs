@@ -155,6 +155,12 @@ fn solve(mut a: Vec<Vec<f64>>, mut rhs: Vec<f64>) -> Option<Vec<f64>> {
     Some(x)
 }
 
+/// Whether a control step that changes an axis's residual by `delta` moves it at all: by less
+/// than 1e-9 of the axis's tolerance `tol`.
+fn moves_nothing(delta: f64, tol: f64) -> bool {
+    delta.abs() < 1e-9 * tol.max(1e-12)
+}
+
 /// One trim evaluation of every lane of `work` (each already at its candidate): JSBSim's
 /// sequence when its trim sets the throttles (FGTrimAxis::setThrottlesPct), on a state whose
 /// FCS has first seen the candidate for [`TRIM_PASSES`] frames. For each engine, a frame
@@ -208,20 +214,22 @@ pub fn trim(batch: &mut Batch, inst: usize, ic: &InitialCondition, mode: TrimMod
     // So is one whose range ends differ but which has no effect where the trim starts
     // (FGTrim's checkLimits finds no sign change there either: a turbine driving a propeller
     // whose trim-frame thrust does not move with a throttle step, as the pc7's).
-    let throttle_frozen = {
+    // The start's residuals come back with that test's, for the first Newton step.
+    let (throttle_frozen, start) = {
         let (mut lo, mut hi, mut step) = (x.clone(), x.clone(), x.clone());
         lo[1] = 0.0;
         hi[1] = 1.0;
         step[1] += steps[1];
-        let rs = eval(&mut work, &[lo, hi, x.clone(), step]);
-        (0..n).all(|i| rs[0][i] == rs[1][i]) || (0..n).all(|i| (rs[2][i] - rs[3][i]).abs() * 1e9 <= tol[i])
+        let mut rs = eval(&mut work, &[lo, hi, x.clone(), step]);
+        let frozen = (0..n).all(|i| rs[0][i] == rs[1][i]) || (0..n).all(|i| moves_nothing(rs[3][i] - rs[2][i], tol[i]));
+        (frozen, rs.swap_remove(2))
     };
     let active: Vec<usize> = (0..n).filter(|&k| !(k == 1 && throttle_frozen)).collect();
     let m = active.len();
     let norm = |r: &[f64]| active.iter().map(|&i| (r[i] / tol[i]).powi(2)).sum::<f64>().sqrt();
     let mut iterations = 0;
     let mut live_x = x.clone();
-    let mut r0 = eval(&mut work, &[x.clone()]).remove(0);
+    let mut r0 = start;
     while iterations < 60 {
         if active.iter().all(|&i| r0[i].abs() < 0.01 * tol[i]) {
             break;
@@ -240,8 +248,7 @@ pub fn trim(batch: &mut Batch, inst: usize, ic: &InitialCondition, mode: TrimMod
             .map(|&i| active.iter().enumerate().map(|(c, &k)| (rs[c + 1][i] - rs[0][i]) / (xs[c + 1][k] - x[k])).collect())
             .collect();
         r0 = rs[0].clone();
-        let dead_c: Vec<usize> =
-            (0..m).filter(|&c| (0..m).all(|a| jac[a][c].abs() * steps[active[c]] < 1e-9 * tol[active[a]].max(1e-12))).collect();
+        let dead_c: Vec<usize> = (0..m).filter(|&c| (0..m).all(|a| moves_nothing(jac[a][c] * steps[active[c]], tol[active[a]]))).collect();
         // A control on a flat stretch (a throttle in full afterburner, past the augmentation
         // switch): step it back toward where it last had an effect (or into its range) and
         // try again.

@@ -107,7 +107,7 @@ pub fn golden(aircraft: &str, file: &str) -> PathBuf {
 }
 
 /// Reads a CSV into (header, rows).
-pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+pub fn read_csv(path: &Path) -> Csv {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let mut lines = text.lines();
     let header: Vec<String> = lines.next().unwrap().split(',').map(str::to_string).collect();
@@ -119,6 +119,27 @@ pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
 pub fn angle_diff_deg(a: f64, b: f64) -> f64 {
     let d = (a - b).rem_euclid(360.0);
     d.min(360.0 - d)
+}
+
+/// A CSV file read by [`read_csv`]: its header and rows.
+pub type Csv = (Vec<String>, Vec<Vec<f64>>);
+
+/// `ftma fly ARGS --out DIR/ftma.csv` and the oracle's `fly ARGS --out DIR/jsbsim.csv`
+/// (scripts/jsbsim_oracle.py under `python`), each asserted to succeed: their (header, rows).
+pub fn fly_both(python: &str, args: &[&str], dir: &Path) -> (Csv, Csv) {
+    let oracle = repo().join("scripts/jsbsim_oracle.py");
+    let run = |program: &[&str], out: PathBuf| {
+        let o = std::process::Command::new(program[0])
+            .args(&program[1..])
+            .arg("fly")
+            .args(args)
+            .args(["--out", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{program:?} fly {args:?}: {}", String::from_utf8_lossy(&o.stderr));
+        read_csv(&out)
+    };
+    (run(&[env!("CARGO_BIN_EXE_ftma")], dir.join("ftma.csv")), run(&[python, oracle.to_str().unwrap()], dir.join("jsbsim.csv")))
 }
 
 /// Flight-dynamics tolerances of the issue (property, tolerance).

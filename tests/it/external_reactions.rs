@@ -228,30 +228,13 @@ fn a_force_location_property_moves_its_moment_as_in_jsbsim() {
         "external_reactions/drag-chute/location-z-in=-20",
         "external_reactions/push/location-y-in=40",
     ];
-    let oracle = repo().join("scripts/jsbsim_oracle.py");
-    let fly = |program: &[&str], out: &str| {
-        let out = dir.join(out);
-        let mut cmd = std::process::Command::new(program[0]);
-        cmd.args(&program[1..]).args([
-            "fly",
-            "--aircraft",
-            file.to_str().unwrap(),
-            "--altitude-ft",
-            "8000",
-            "--mach",
-            "0.6",
-            "--trim",
-            "none",
-        ]);
-        for p in props {
-            cmd.args(["--init-prop", p]);
-        }
-        let o = cmd.args(["--duration", "1", "--record", record, "--every", "12", "--out", out.to_str().unwrap()]).output().unwrap();
-        assert!(o.status.success(), "{program:?}: {}", String::from_utf8_lossy(&o.stderr));
-        read_csv(&out)
-    };
-    let (hf, f) = fly(&[env!("CARGO_BIN_EXE_ftma")], "ftma.csv");
-    let (hj, j) = fly(&[&py, oracle.to_str().unwrap()], "jsbsim.csv");
+    let file = file.to_str().unwrap();
+    let mut args = vec!["--aircraft", file, "--altitude-ft", "8000", "--mach", "0.6", "--trim", "none"];
+    for p in props {
+        args.extend(["--init-prop", p]);
+    }
+    args.extend(["--duration", "1", "--record", record, "--every", "12"]);
+    let ((hf, f), (hj, j)) = fly_both(&py, &args, &dir);
     assert_eq!(hf, hj);
     assert_eq!(f.len(), j.len(), "row counts");
     assert!(f.iter().all(|r| r[5] == 30.0), "location-y-in reads back 30");

@@ -32,35 +32,84 @@ fn ftma_trim_at(ic: AircraftIc) -> serde_json::Value {
     serde_json::from_str(&ftma::commands::trim::run(&args).unwrap_or_else(|e| panic!("{aircraft}: {e}"))).unwrap()
 }
 
-/// JSBSim aircraft at their survey condition (docs/aircraft-support.md), golden vectors from
-/// scripts/make_golden.py's AT_IC: (golden dir, aircraft, altitude ft, Mach or calibrated kt,
-/// flight-path angle deg), gear up. Each trims only where ftma marches its propellers to their
-/// steady state as JSBSim does: the L410's windmilling propellers (its engines do not run
-/// after set-running) alternate from one march to the next, and JSBSim's trim marches once
-/// per engine after each throttle setting; the C130's turbines spool up in set-running's march
-/// with their propellers; the B17's manifold pressure starts from JSBSim's load-time ambient,
-/// which sets where its governors' cycle ends. The pc7 (gear as loaded) trims only where ftma's
-/// trim leaves out a throttle with no effect at its start, as JSBSim's does: its PT6A drives
-/// a propeller through the turbine's thrust value, about 5 lbf in a trim frame.
-const AT_IC: &[(&str, &str, f32, ftma::Speed, f32)] = &[
-    ("L410-glide", "L410", 10000.0, ftma::Speed::Mach(0.25), -6.6523),
-    ("C130-descent", "C130", 10000.0, ftma::Speed::Mach(0.35), -5.798),
-    ("B17-3500", "B17", 3500.0, ftma::Speed::VcKts(120.0), 0.0),
-    ("pc7-descent", "pc7", 10000.0, ftma::Speed::VcKts(120.0), -7.8302),
+/// A JSBSim aircraft at its survey condition (docs/aircraft-support.md), golden vectors from
+/// scripts/make_golden.py's AT_IC.
+struct AtIc {
+    /// The golden directory and the aircraft.
+    dir: &'static str,
+    aircraft: &'static str,
+    altitude_ft: f32,
+    speed: ftma::Speed,
+    gamma_deg: f32,
+    /// Flown with `gear/gear-cmd-norm=0` (else the gear as loaded).
+    gear_up: bool,
+    /// The throttle has no effect in the trim (the same thrust at any setting, checked): JSBSim's
+    /// solver leaves it at its maximum, 1.0, ftma where it starts, 0.5, so the throttle
+    /// itself is not compared (the survey counts such an aircraft as not matching).
+    inert_throttle: bool,
+}
+
+/// Each trims only where ftma marches its propellers to their steady state as JSBSim does:
+/// the L410's windmilling propellers (its engines do not run after set-running) alternate
+/// from one march to the next, and JSBSim's trim marches once per engine after each throttle
+/// setting; the C130's turbines spool up in set-running's march with their propellers; the
+/// B17's manifold pressure starts from JSBSim's load-time ambient, which sets where its
+/// governors' cycle ends. The pc7 trims only where ftma's trim leaves out a throttle with no
+/// effect at its start, as JSBSim's does: its PT6A drives a propeller through the turbine's
+/// thrust value, about 5 lbf in a trim frame.
+const AT_IC: &[AtIc] = &[
+    AtIc {
+        dir: "L410-glide",
+        aircraft: "L410",
+        altitude_ft: 10000.0,
+        speed: ftma::Speed::Mach(0.25),
+        gamma_deg: -6.6523,
+        gear_up: true,
+        inert_throttle: false,
+    },
+    AtIc {
+        dir: "C130-descent",
+        aircraft: "C130",
+        altitude_ft: 10000.0,
+        speed: ftma::Speed::Mach(0.35),
+        gamma_deg: -5.798,
+        gear_up: true,
+        inert_throttle: false,
+    },
+    AtIc {
+        dir: "B17-3500",
+        aircraft: "B17",
+        altitude_ft: 3500.0,
+        speed: ftma::Speed::VcKts(120.0),
+        gamma_deg: 0.0,
+        gear_up: true,
+        inert_throttle: false,
+    },
+    AtIc {
+        dir: "pc7-descent",
+        aircraft: "pc7",
+        altitude_ft: 10000.0,
+        speed: ftma::Speed::VcKts(120.0),
+        gamma_deg: -7.8302,
+        gear_up: false,
+        inert_throttle: true,
+    },
 ];
 
-fn at_ic(aircraft: &str, altitude_ft: f32, speed: ftma::Speed, gamma_deg: f32) -> AircraftIc {
-    let mut ic = aircraft_ic(aircraft, altitude_ft, 0.0);
-    match speed {
-        ftma::Speed::Mach(m) => ic.mach = Some(m),
-        ftma::Speed::VcKts(v) => (ic.mach, ic.vc_kts) = (None, Some(v)),
-        ftma::Speed::VtFps(v) => (ic.mach, ic.vt_fps) = (None, Some(v)),
+impl AtIc {
+    fn ic(&self) -> AircraftIc {
+        let mut ic = aircraft_ic(self.aircraft, self.altitude_ft, 0.0);
+        match self.speed {
+            ftma::Speed::Mach(m) => ic.mach = Some(m),
+            ftma::Speed::VcKts(v) => (ic.mach, ic.vc_kts) = (None, Some(v)),
+            ftma::Speed::VtFps(v) => (ic.mach, ic.vt_fps) = (None, Some(v)),
+        }
+        ic.gamma_deg = self.gamma_deg;
+        if self.gear_up {
+            ic.init_prop = vec!["gear/gear-cmd-norm=0".into()];
+        }
+        ic
     }
-    ic.gamma_deg = gamma_deg;
-    if aircraft != "pc7" {
-        ic.init_prop = vec!["gear/gear-cmd-norm=0".into()];
-    }
-    ic
 }
 
 #[test]
@@ -69,14 +118,11 @@ fn propeller_trims_at_their_own_conditions_match_jsbsim_golden() {
         return;
     }
     let mut bad = vec![];
-    for (dir, ac, alt, speed, gamma) in AT_IC {
+    for c in AT_IC {
+        let dir = c.dir;
         let jsb: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(golden(dir, "trim.json")).unwrap()).unwrap();
-        let ours = ftma_trim_at(at_ic(ac, *alt, *speed, *gamma));
-        // The pc7's throttle has no effect in the trim (the same thrust at any setting, checked
-        // below): JSBSim's solver leaves it at its maximum, 1.0, ftma where it starts, 0.5, so
-        // the throttle itself is not compared for it (the survey counts it as not matching).
-        let inert = *ac == "pc7";
-        bad.extend(check_trim(dir, &ours, &jsb).into_iter().filter(|m| !(inert && m.contains("throttle differs"))));
+        let ours = ftma_trim_at(c.ic());
+        bad.extend(check_trim(dir, &ours, &jsb).into_iter().filter(|m| !(c.inert_throttle && m.contains("throttle differs"))));
         // The thrust at the trim, per engine: the L410's 0 lbf, the C130's ≈ 20 lbf, the B17's
         // ≈ 912 lbf (a governor cycle's end, not the propeller's own steady state), the pc7's ≈ 5.
         let (t, tj) = (ours["thrust_lbs"][0].as_f64().unwrap(), jsb["thrust_lbs"][0].as_f64().unwrap());
@@ -94,10 +140,10 @@ fn propeller_flights_at_their_own_conditions_match_jsbsim_golden() {
         return;
     }
     let mut bad = vec![];
-    for (dir, ac, alt, speed, gamma) in AT_IC {
-        let jsb = read_csv(&golden(dir, "fly.csv"));
-        let ours = ftma_flight_at(at_ic(ac, *alt, *speed, *gamma), golden(dir, "controls.csv"), jsb.0[1..].to_vec(), 12);
-        bad.extend(check_flight(dir, &ours, &jsb));
+    for c in AT_IC {
+        let jsb = read_csv(&golden(c.dir, "fly.csv"));
+        let ours = ftma_flight_at(c.ic(), golden(c.dir, "controls.csv"), jsb.0[1..].to_vec(), 12);
+        bad.extend(check_flight(c.dir, &ours, &jsb));
     }
     assert!(bad.is_empty(), "{bad:#?}");
 }

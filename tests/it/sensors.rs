@@ -97,20 +97,10 @@ fn delays_in_seconds_and_frames_match_jsbsim() {
     let controls = common::golden("toy-sensors", "controls.csv");
     let delayed = [("test/q-delay-default", 6), ("test/q-delay-actuator", 12), ("test/q-delay-switch", 4)];
     let record = std::iter::once("velocities/q-rad_sec").chain(delayed.iter().map(|d| d.0)).collect::<Vec<_>>().join(",");
-    let oracle = common::repo().join("scripts/jsbsim_oracle.py");
-    let fly = |program: &[&str], out: &str| {
-        let out = dir.join(out);
-        let o = std::process::Command::new(program[0])
-            .args(&program[1..])
-            .args(["fly", "--aircraft", toy.to_str().unwrap(), "--altitude-ft", "8000", "--mach", "0.5", "--duration", "3"])
-            .args(["--controls", controls.to_str().unwrap(), "--record", &record, "--every", "1", "--out", out.to_str().unwrap()])
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{program:?}: {}", String::from_utf8_lossy(&o.stderr));
-        common::read_csv(&out).1
-    };
-    let f = fly(&[env!("CARGO_BIN_EXE_ftma")], "ftma.csv");
-    let j = fly(&[&py, oracle.to_str().unwrap()], "jsbsim.csv");
+    let (toy, controls) = (toy.to_str().unwrap(), controls.to_str().unwrap());
+    let args = ["--aircraft", toy, "--altitude-ft", "8000", "--mach", "0.5", "--duration", "3"];
+    let args = [&args[..], &["--controls", controls, "--record", &record, "--every", "1"]].concat();
+    let ((_, f), (_, j)) = common::fly_both(&py, &args, &dir);
     assert_eq!(f.len(), j.len(), "row counts");
     let mut bad = vec![];
     for (k, (name, frames)) in delayed.iter().enumerate() {

@@ -273,7 +273,7 @@ fn run_frame_with(m: &Model, x: &mut [f32], w: usize, mode: Mode, seed: u32, o: 
     mass::mass_balance_chunk(x, w, &m.mass, &m.tanks, m.buoyancy.totals);
     for_lanes(x, w, |l| aux::auxiliary(l, &m.metrics, o));
     ops::run(&m.propulsion_fns, x, w, &ctx);
-    propulsion::propulsion_chunk(x, w, m, mode.dt, mode.dt == 0.0, mode.trimming, mode.steady);
+    propulsion::propulsion_chunk(x, w, m, mode.dt, mode.trimming, mode.steady);
     for_lanes(x, w, forces::lift_coefficient);
     ops::run(&m.aero_fns, x, w, &ctx);
     for_lanes(x, w, |l| {
