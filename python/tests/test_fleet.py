@@ -84,7 +84,7 @@ def test_bad_input_raises_and_leaves_the_fleet_usable():
         fleet.get("no/such-property")
     with pytest.raises(KeyError, match="no/such-property"):
         fleet.set("no/such-property", 1.0)
-    with pytest.raises(ValueError, match="3 values for a fleet of 4"):
+    with pytest.raises(ValueError, match="3 values for 4 instances"):
         fleet.set("fcs/elevator-cmd-norm", np.zeros(3))
     with pytest.raises(ValueError, match="not finite"):
         fleet.set("fcs/elevator-cmd-norm", np.array([0.0, np.nan, 0.0, 0.0]))

@@ -14,7 +14,7 @@ use crate::error::Error;
 use crate::fdm::cpu::{Batch, Mode};
 use crate::fdm::props::b;
 use crate::task::baselines::{self, PilotView};
-use crate::task::cost::{Cost, CostState};
+use crate::task::decision::Scorer;
 use crate::task::observation::N;
 use crate::task::termination::End;
 use crate::task::World;
@@ -86,12 +86,10 @@ fn fly_serial(
     let frames = world.frames_per_decision();
     let dt = world.decision_dt();
     let steps_total = world.steps_per_trial();
-    let mut costs: Vec<Cost> = (0..n).map(|i| Cost::new(&world.cost, &world.task).to(targets[i])).collect();
+    let mut scorers: Vec<Scorer> = (0..n).map(|i| Scorer::start(world, targets[i], batch, i)).collect();
     let mut steps: Vec<Vec<Step>> = (0..n).map(|_| Vec::with_capacity(steps_total)).collect();
     let mut ends: Vec<Option<End>> = vec![None; n];
     let mut hold: Vec<(usize, usize)> = vec![(0, 0); n];
-    let mut prev_mach: Vec<f32> = (0..n).map(|i| batch.get(b::MACH, i)).collect();
-    let mut mach_dot = vec![0.0f32; n];
     let noop = baselines::noop_index(&world.tableau).unwrap_or(0);
     // The final observation and Q-values of flight `i`, at `lane` of `batch`.
     let final_of = |batch: &Batch, lane: usize, i: usize| -> ([f32; N], Vec<f32>) {
@@ -104,14 +102,6 @@ fn fly_serial(
         (x, q)
     };
     let mut finals: Vec<Option<([f32; N], Vec<f32>)>> = vec![None; n];
-    let cost_state = |batch: &Batch, i: usize, md: f32, t: f32| CostState {
-        h_ft: batch.get(b::H_SL_FT, i),
-        mach: batch.get(b::MACH, i),
-        hdot_fps: batch.get(b::H_DOT, i),
-        mach_dot: md,
-        vt_fps: batch.get(b::VT, i),
-        t,
-    };
     // The lane of each flight in the batch being flown: the caller's until most flights
     // have ended, then a compacted copy of the unfinished ones.
     let mut lane: Vec<usize> = (0..n).collect();
@@ -146,15 +136,14 @@ fn fly_serial(
                 }
                 Pilots::HoldTrim => (vec![], vec![], noop, false),
                 Pilots::Proportional(g) => {
-                    let view = PilotView::of(cur, lane[i], mach_dot[i]);
+                    let view = PilotView::of(cur, lane[i], scorers[i].mach_dot());
                     let act = baselines::proportional(&world.tableau, &view, targets[i][0] as f32, targets[i][1] as f32, g);
                     (vec![], vec![], act, false)
                 }
             };
-            let before = cost_state(cur, lane[i], mach_dot[i], (k as f64 * dt) as f32);
-            let phi0 = costs[i].potential(&before);
+            scorers[i].before(cur, lane[i], k, dt);
             world.controls.apply(cur, lane[i], &world.tableau[action]);
-            steps[i].push(Step { x, raw, q, hidden, action, explored, cost: 0.0, shaping: phi0, h_ft: 0.0, mach: 0.0 });
+            steps[i].push(Step { x, raw, q, hidden, action, explored, cost: 0.0, shaping: 0.0, h_ft: 0.0, mach: 0.0 });
         }
         if ends.iter().all(|e| e.is_some()) {
             break;
@@ -164,22 +153,10 @@ fn fly_serial(
             if ends[i].is_some() {
                 continue;
             }
-            let m = cur.get(b::MACH, lane[i]);
-            mach_dot[i] = ((m - prev_mach[i]) as f64 / dt) as f32;
-            prev_mach[i] = m;
-            let after = cost_state(cur, lane[i], mach_dot[i], ((k + 1) as f64 * dt) as f32);
-            let c = costs[i].step(&after, dt);
-            let phi1 = costs[i].potential(&after);
+            let scored = scorers[i].after(world, cur, lane[i], k, steps_total);
             let st = steps[i].last_mut().expect("a step was pushed");
-            st.cost = if c.is_finite() { c } else { 0.0 };
-            st.shaping = world.shaping_gamma * phi1 - st.shaping + costs[i].bonus(&after);
-            st.h_ft = after.h_ft;
-            st.mach = after.mach;
-            if let Some(e) = world.envelope.check(cur, lane[i]) {
-                ends[i] = Some(e);
-            } else if k + 1 == steps_total {
-                ends[i] = Some(End::TimeLimit);
-            }
+            (st.cost, st.shaping, st.h_ft, st.mach) = (scored.cost, scored.shaping, scored.h_ft, scored.mach);
+            ends[i] = scored.end;
             if ends[i].is_some() {
                 finals[i] = Some(final_of(cur, lane[i], i));
                 // Park the finished instance at its start so it flies benignly (a crashed

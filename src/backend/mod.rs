@@ -2,7 +2,8 @@
 //! trials of a task's [`crate::task::World`] by a read-only view of the pilots and returns
 //! [`history::Episode`]s: the CPU trial loop ([`cpu`]) and the wgpu backend ([`gpu`], behind
 //! the default-on cargo feature `gpu`) implement it, and [`fly`] runs `ftma fly`'s scheduled
-//! frames on either. This module chooses between them (`--backend auto|cpu|gpu`,
+//! frames on either; [`step_env`] is the CPU executor stepped one decision at a time by an
+//! outside pilot (the Python environments). This module chooses between them (`--backend auto|cpu|gpu`,
 //! `--adapter NAME` / `WGPU_ADAPTER_NAME`): `auto` takes a hardware GPU and otherwise the
 //! CPU executor, saying which in one log line; software adapters (lavapipe) are never picked
 //! by `auto`, only by `gpu` or by name; `cpu` never touches wgpu. No caller outside this
@@ -18,6 +19,7 @@ pub mod frame_check;
 pub mod gpu;
 pub mod history;
 pub mod rollout;
+pub mod step_env;
 
 pub use crate::config::BackendChoice;
 pub use adapter::{name_matches, AdapterDesc};

@@ -206,6 +206,102 @@ pub fn load_agent(path: &Path) -> Result<(QNet, Vec<u32>, Meta), Error> {
     Ok((net, ages, meta))
 }
 
+/// A trained agent as `ftma train` leaves it: the network and GA ages, the checkpoint's
+/// metadata, and its sidecar (the resolved configuration, the agent's index and trials).
+#[derive(Debug, Clone)]
+pub struct Trained {
+    pub net: QNet,
+    pub ages: Vec<u32>,
+    pub meta: Meta,
+    /// The configuration the agent was trained under (validated).
+    pub config: crate::config::TrainConfig,
+    /// The agent's index in its run.
+    pub agent: usize,
+    /// Trials it was trained for.
+    pub trials: usize,
+}
+
+/// The sidecar of a checkpoint: the `.json` beside it.
+pub fn sidecar_of(checkpoint: &Path) -> std::path::PathBuf {
+    checkpoint.with_extension("json")
+}
+
+/// Loads the agent at `checkpoint` (an `agentNNN.safetensors` with its `.json` sidecar beside
+/// it) and checks that the weights belong to the sidecar: the aircraft, agent, trials and
+/// network size recorded in the file equal the sidecar's and its configuration's. Errors
+/// name the file and what is wrong.
+pub fn load_trained(checkpoint: &Path) -> Result<Trained, Error> {
+    if !checkpoint.is_file() {
+        return Err(Error::Usage(format!(
+            "--checkpoint {}: no such file (ftma train writes DIR/checkpoints/agentNNN.safetensors)",
+            checkpoint.display()
+        )));
+    }
+    let side_path = sidecar_of(checkpoint);
+    if !side_path.is_file() {
+        return Err(Error::Usage(format!(
+            "--checkpoint {}: its sidecar {} (config and agent, written beside it by ftma train) is missing",
+            checkpoint.display(),
+            side_path.display()
+        )));
+    }
+    let side: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&side_path).map_err(|e| Error::io(&side_path, e))?)
+        .map_err(|e| Error::Config(format!("{}: {e}", side_path.display())))?;
+    let config: crate::config::TrainConfig =
+        serde_json::from_value(side["config"].clone()).map_err(|e| Error::Config(format!("{}: config: {e}", side_path.display())))?;
+    config.validate()?;
+    let (net, ages, meta) = load_agent(checkpoint)?;
+    let agent_of = side["agent"].as_u64().map(|v| v.to_string());
+    let trials_of = side["trials"].as_u64().map(|v| v.to_string());
+    let aircraft_of = side["aircraft"].as_str().map(str::to_string);
+    // The checkpoint's identity against its sidecar and its configuration (the network's
+    // shape against a task's tableau: [`Trained::check_tableau`]).
+    let want: [(&str, Option<String>, &str); 6] = [
+        ("aircraft", Some(config.aircraft.name.clone()), "the sidecar's configuration"),
+        ("aircraft", aircraft_of, "the sidecar"),
+        ("agent", agent_of, "the sidecar"),
+        ("trials", trials_of, "the sidecar"),
+        ("inputs", Some(crate::task::observation::N.to_string()), "the observation"),
+        ("hidden", Some(config.network.hidden.to_string()), "the sidecar's configuration"),
+    ];
+    for (key, expected, whose) in want {
+        check_identity(checkpoint, &meta, key, expected.as_deref(), whose)?;
+    }
+    let agent = side["agent"].as_u64().unwrap_or(0) as usize;
+    let trials = side["trials"].as_u64().unwrap_or(0) as usize;
+    Ok(Trained { net, ages, meta, config, agent, trials })
+}
+
+impl Trained {
+    /// Refuses a task whose tableau the network cannot act on (another number of actions
+    /// than its outputs and its recorded tableau), naming the checkpoint.
+    pub fn check_tableau(&self, checkpoint: &Path, actions: usize) -> Result<(), Error> {
+        let n = actions.to_string();
+        check_identity(checkpoint, &self.meta, "tableau", Some(&n), "the configured tableau")?;
+        check_identity(checkpoint, &self.meta, "outputs", Some(&n), "the configured tableau")?;
+        if self.net.outputs != actions || self.net.inputs != crate::task::observation::N || self.net.hidden != self.config.network.hidden {
+            return Err(Error::Config(format!("{}: the network does not match the configured tableau/observation", checkpoint.display())));
+        }
+        Ok(())
+    }
+}
+
+/// One entry of a checkpoint's identity (its metadata `key`) must equal `expected` (what
+/// `whose` says); a missing entry or another value is refused, naming the checkpoint (exit 3).
+fn check_identity(checkpoint: &Path, meta: &Meta, key: &str, expected: Option<&str>, whose: &str) -> Result<(), Error> {
+    let found = meta.get(key).map(String::as_str);
+    if found.is_some() && found == expected {
+        return Ok(());
+    }
+    Err(Error::Config(format!(
+        "{}: the weights do not belong to {}: checkpoint {key} is {}, {whose} says {}",
+        checkpoint.display(),
+        sidecar_of(checkpoint).display(),
+        found.map_or("missing".to_string(), |v| format!("'{v}'")),
+        expected.map_or("nothing".to_string(), |v| format!("'{v}'"))
+    )))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

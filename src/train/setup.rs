@@ -82,17 +82,7 @@ impl Setup {
     /// As [`Setup::new`] with the model already loaded (setups of one aircraft can share it,
     /// so a GPU rollout keeps its compiled batch across them).
     pub fn with_model(cfg: TrainConfig, model: Arc<Model>) -> Result<Self, Error> {
-        let t = &cfg.task;
-        let mut start_conditions = vec![[t.start_altitude_ft, t.start_mach, 0.0]];
-        let mut rng = Pcg32::new(cfg.seed, 0x5eed_0e7a);
-        for _ in 0..cfg.eval.perturbed {
-            let e = &cfg.eval;
-            start_conditions.push([
-                t.start_altitude_ft + rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_altitude_ft,
-                t.start_mach + rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_mach,
-                rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_heading_deg,
-            ]);
-        }
+        let start_conditions = start_conditions(&cfg);
         let starts = start_conditions.iter().map(|c| trimmed_state(&model, &cfg, c[0], c[1], c[2])).collect::<Result<Vec<_>, _>>()?;
         let world = world_of(&cfg, model, starts);
         let (reward_scale, terminal_value) = scales(&cfg);
@@ -114,6 +104,23 @@ impl Setup {
         }
         Ok(setup)
     }
+}
+
+/// The (altitude ft, Mach, heading deg) of a configuration's evaluation starts: the nominal
+/// start, then `eval.perturbed` starts spread by the evaluation's spreads (drawn from the
+/// run's seed, so every run and `ftma eval` of a configuration flies the same ones).
+pub fn start_conditions(cfg: &TrainConfig) -> Vec<[f64; 3]> {
+    let (t, e) = (&cfg.task, &cfg.eval);
+    let mut out = vec![[t.start_altitude_ft, t.start_mach, 0.0]];
+    let mut rng = Pcg32::new(cfg.seed, 0x5eed_0e7a);
+    for _ in 0..e.perturbed {
+        out.push([
+            t.start_altitude_ft + rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_altitude_ft,
+            t.start_mach + rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_mach,
+            rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_heading_deg,
+        ]);
+    }
+    out
 }
 
 /// The task's world under `cfg` on `model` from `starts`.

@@ -32,6 +32,7 @@ mod property_meaning;
 mod proptest_parsers;
 mod rockets;
 mod sensors;
+mod step_env;
 mod sweep;
 mod task_rules;
 mod train_cli;
