@@ -1,7 +1,7 @@
-//! numpy arrays in from Python, checked: their dtype, length and finiteness, with errors
-//! that name the argument.
+//! numpy arrays in from Python, checked (their dtype, length and finiteness, with errors
+//! that name the argument), and matrices out without a copy.
 
-use numpy::{PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
@@ -83,4 +83,10 @@ fn describe(a: &Bound<'_, PyAny>) -> PyResult<String> {
         (Ok(d), Ok(nd)) => Ok(format!("a {}-D {} array", nd, d.str()?)),
         _ => Ok(ty),
     }
+}
+
+/// `flat` (row-major, `rows` × `cols`) as a `(rows, cols)` numpy array that owns the vector
+/// (moved, not copied).
+pub fn matrix<'py, T: numpy::Element>(py: Python<'py>, flat: Vec<T>, rows: usize, cols: usize) -> PyResult<Bound<'py, PyArray2<T>>> {
+    PyArray1::from_vec(py, flat).reshape([rows, cols])
 }

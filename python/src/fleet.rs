@@ -4,7 +4,7 @@
 //! while flying, whole states snapshot and restored (a reset without a re-trim). A refused
 //! call changes nothing.
 
-use crate::arrays::finite_values;
+use crate::arrays::{finite_values, matrix};
 use crate::errors::py_err;
 use ftma::cli::{AircraftIc, TrimChoice};
 use ftma::fdm::cpu::{Batch, Mode, DT};
@@ -158,8 +158,8 @@ impl Fleet {
     /// Every instance's whole state (every slot, the executor's float32 values) as an
     /// `(n, slots)` float32 array: a copy, for `restore`.
     fn snapshot<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
-        let rows: Vec<Vec<f32>> = (0..self.batch.n).map(|i| self.batch.lane_state(i)).collect();
-        Ok(PyArray2::from_vec2(py, &rows)?)
+        let flat: Vec<f32> = (0..self.batch.n).flat_map(|i| self.batch.lane_state(i)).collect();
+        matrix(py, flat, self.batch.n, self.batch.model.n_slots())
     }
 
     /// Puts the instances back in the state of `snapshot` (from `snapshot()` of a fleet of

@@ -7,7 +7,7 @@
 //! errors to the targets as numpy arrays. A restart copies a trimmed start state (no
 //! re-trim).
 
-use crate::arrays::{finite_rows, integers};
+use crate::arrays::{finite_rows, integers, matrix};
 use crate::errors::py_err;
 use ftma::backend::step_env::{Restart, StepEnv};
 use ftma::config::{Layers, TrainConfig};
@@ -122,8 +122,8 @@ impl Maneuver {
 
     /// Every environment's scaled observation, `(n, 16)` float32.
     fn observations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
-        let rows: Vec<Vec<f32>> = (0..self.n()).map(|i| self.env.observation(i).to_vec()).collect();
-        Ok(PyArray2::from_vec2(py, &rows)?)
+        let flat: Vec<f32> = (0..self.n()).flat_map(|i| self.env.observation(i)).collect();
+        matrix(py, flat, self.n(), N)
     }
 
     /// Altitude and Mach errors to each environment's targets (ft, Mach).
@@ -211,8 +211,8 @@ impl Maneuver {
 
     /// Every environment's observation in its units (`inputs`' variables), `(n, 16)` float32.
     fn raw<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
-        let rows: Vec<Vec<f32>> = (0..self.n()).map(|i| self.env.raw(i).to_vec()).collect();
-        Ok(PyArray2::from_vec2(py, &rows)?)
+        let flat: Vec<f32> = (0..self.n()).flat_map(|i| self.env.raw(i)).collect();
+        matrix(py, flat, self.n(), N)
     }
 
     /// JSBSim property `prop` of every environment's aircraft, float64 `(n,)`.

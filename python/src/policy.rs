@@ -2,14 +2,14 @@
 //! `.json` sidecar), acting on observations from Python: its Q-values and its greedy action
 //! (first on ties, as ftma's executors choose), for evaluation, plotting or distillation.
 
-use crate::arrays::finite_rows;
+use crate::arrays::{finite_rows, matrix};
 use crate::errors::py_err;
 use ftma::agent::network::QNet;
 use ftma::agent::policy::greedy;
 use ftma::config::TrainConfig;
 use ftma::task::observation::N;
 use ftma::train::checkpoint::load_trained;
-use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use std::path::PathBuf;
 
@@ -52,7 +52,7 @@ impl Policy {
     fn q<'py>(&self, py: Python<'py>, obs: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f32>>> {
         let (n, x) = self.rows(obs)?;
         let q: Vec<f32> = py.allow_threads(|| x.chunks_exact(N).flat_map(|r| self.net.forward(r).q).collect());
-        PyArray1::from_vec(py, q).reshape([n, self.net.outputs])
+        matrix(py, q, n, self.net.outputs)
     }
 
     /// The greedy action of each observation (the first largest Q-value), int64 `(n,)`.

@@ -4,13 +4,10 @@ environment against `gymnasium.vector.SyncVectorEnv` of single ones, returns aga
 and bad input.
 
 The environments fly ftma's own X-31A-class model (embedded in ftma, no JSBSim needed); the
-`ftma` binary (for ``ftma train``/``ftma eval``) comes from $FTMA_BIN, else the repository's
-target/release/ftma.
+`ftma` binary (for ``ftma train``/``ftma eval``) is conftest.py's.
 """
 
 import json
-import os
-import pathlib
 import subprocess
 
 import gymnasium as gym
@@ -20,9 +17,8 @@ from gymnasium.utils.env_checker import check_env, data_equivalence
 from gymnasium.vector import AutoresetMode, SyncVectorEnv
 
 import ftma
+from conftest import FTMA_BIN, needs_binary
 
-REPO = pathlib.Path(__file__).resolve().parents[2]
-FTMA_BIN = os.environ.get("FTMA_BIN", str(REPO / "target" / "release" / "ftma"))
 # Short episodes (3 s, 30 decisions) with a crash floor 1 ft under the start, so random
 # actions end episodes both ways within a test (the perturbed starts differ in Mach and heading).
 SHORT = {"task.trial_seconds": 3.0, "task.crash_altitude_ft": 7999.0, "eval.spread_altitude_ft": 0.0}
@@ -108,6 +104,7 @@ def _fly(env, pick):
             return rewards, costs, info
 
 
+@needs_binary
 def test_a_checkpoint_flown_in_python_returns_what_ftma_eval_reports(tmp_path):
     out = tmp_path / "run"
     subprocess.run([FTMA_BIN, "train", "--config", "smoke", "--set", "agents=1", "--set", "trials=2",

@@ -1,31 +1,28 @@
 """ftma.Fleet against `ftma fly` (bit for bit on the CPU) and its handling of bad input.
 
 The JSBSim aircraft come from $JSBSIM_ROOT (scripts/test.sh sets it from the oracle venv's
-jsbsim package); the `ftma` binary from $FTMA_BIN, else the repository's target/release/ftma.
+jsbsim package); the `ftma` binary is conftest.py's.
 """
 
 import csv
-import os
-import pathlib
 import subprocess
 
 import numpy as np
 import pytest
 
 import ftma
+from conftest import FTMA_BIN, needs_binary, needs_jsbsim
 
-REPO = pathlib.Path(__file__).resolve().parents[2]
-FTMA_BIN = os.environ.get("FTMA_BIN", str(REPO / "target" / "release" / "ftma"))
 RECORD = ["position/h-sl-ft", "velocities/mach", "aero/alpha-deg", "attitude/theta-deg",
           "velocities/q-rad_sec", "propulsion/engine/engine-rpm", "propulsion/engine/thrust-lbs"]
 # (t in s, elevator, throttle): a doublet and a throttle step, at multiples of 1/120 s.
 CONTROLS = [(0.0, 0.0, 0.6), (0.5, -0.05, 0.6), (1.0, 0.05, 0.6), (1.5, 0.0, 0.7)]
 DURATION_S = 3.0
 
-needs_jsbsim = pytest.mark.skipif(not os.environ.get("JSBSIM_ROOT"), reason="JSBSIM_ROOT is not set")
 
 
 @needs_jsbsim
+@needs_binary
 def test_a_fleet_flies_bit_for_bit_as_ftma_fly(tmp_path):
     controls = tmp_path / "controls.csv"
     with open(controls, "w") as f:
