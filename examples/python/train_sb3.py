@@ -83,9 +83,9 @@ class FtmaVecEnv(VecEnv):
         return [False for _ in self._get_indices(indices)]
 
 
-def fly(env: ftma.ManeuverEnv, pick, seed: int) -> dict:
-    """One deterministic flight of `env` (reset with `seed`) by `pick(obs) -> action`."""
-    obs, info = env.reset(seed=seed)
+def fly(env: ftma.ManeuverEnv, pick, start: int) -> dict:
+    """One deterministic flight of `env` from start `start` by `pick(obs) -> action`."""
+    obs, info = env.reset(seed=0, options={"start": start})
     ret, disc, steps = 0.0, 1.0, 0
     while True:
         obs, r, terminated, truncated, info = env.step(pick(obs))
@@ -106,7 +106,11 @@ def main() -> None:
     ap.add_argument("--timesteps", type=int, default=2_000_000, help="decisions to train on (default: 2,000,000)")
     ap.add_argument("--seed", type=int, default=0, help="PPO's and the environments' seed (default: 0)")
     ap.add_argument("--out", default=None, help="where to save the trained model (default: not saved)")
+    ap.add_argument("--load", default=None, help="evaluate this saved model instead of training one")
     args = ap.parse_args()
+    if args.load:
+        evaluate(PPO.load(args.load), args.config, "loaded " + args.load)
+        return
 
     venv = FtmaVecEnv(ftma.ManeuverVectorEnv(args.envs, args.config, starts="eval",
                                              autoreset_mode=AutoresetMode.SAME_STEP))
@@ -130,17 +134,24 @@ def main() -> None:
               f"mean episode reward {mean_r:9.4f}  mean length {mean_l:6.1f}", flush=True)
     if args.out:
         model.save(args.out)
+    evaluate(model, args.config, f"trained {model.num_timesteps:,} decisions in {time.perf_counter() - t0:.0f} s")
 
-    single = ftma.ManeuverEnv(args.config, starts="eval")
-    n_starts = len(single.task.start_conditions)
-    print(f"\ntrained {model.num_timesteps:,} decisions in {time.perf_counter() - t0:.0f} s; "
-          f"greedy flights from {n_starts} starts (seeded draws) vs hold-trim:")
-    for seed in range(n_starts * 2):
-        ppo = fly(single, lambda o: int(model.predict(o, deterministic=True)[0]), seed)
-        hold = fly(single, lambda o: 4, seed)
-        print(f"seed {seed}: PPO {ppo['end']:>10} after {ppo['steps']:4d}, return {ppo['return']:8.4f}, "
-              f"dh {ppo['h_err_ft']:8.1f} ft, dM {ppo['mach_err']:+.4f}, captured {ppo['captured']}; "
-              f"hold-trim return {hold['return']:8.4f}")
+
+def evaluate(model, config, what: str) -> None:
+    """Flies `model` deterministically from each of the task's evaluation starts, beside the
+    hold-trim baseline, and prints each flight."""
+    single = ftma.ManeuverEnv(config, starts="eval")
+    starts = single.task.start_conditions
+    print(f"\n{what}; deterministic flights from each of the {len(starts)} evaluation starts:")
+    captured = 0
+    for k, (h, m, psi) in enumerate(starts):
+        ppo = fly(single, lambda o: int(model.predict(o, deterministic=True)[0]), k)
+        hold = fly(single, lambda o: 4, k)
+        captured += ppo["captured"]
+        print(f"start {k} ({h:7.1f} ft, M {m:.4f}, {psi:+5.1f} deg): PPO {ppo['end']} after {ppo['steps']}, "
+              f"return {ppo['return']:.4f}, dh {ppo['h_err_ft']:+.1f} ft, dM {ppo['mach_err']:+.4f}, "
+              f"captured {ppo['captured']}; hold-trim return {hold['return']:.4f}")
+    print(f"captured from {captured} of {len(starts)} starts")
 
 
 if __name__ == "__main__":

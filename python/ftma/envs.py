@@ -25,7 +25,8 @@ decisions per second).
   evaluation's perturbed starts and draws each episode's start from them uniformly; each
   episode also draws the number its turbulence and sensor noise are keyed on. Both draws come
   from the environment's ``np_random`` (seeded by ``reset(seed=...)``), so an episode repeats
-  for the same seed.
+  for the same seed. ``reset(options={"start": k})`` flies from start ``k`` instead (the
+  autoresets after it draw again).
 
 The vector environment autoresets in Gymnasium's ``NEXT_STEP`` mode: the step after an
 episode ends returns the new episode's first observation with reward 0, and ignores that
@@ -100,10 +101,21 @@ def _spaces(task: Maneuver) -> tuple[spaces.Box, spaces.Space]:
     return obs, act
 
 
-def _draw(rng: np.random.Generator, n_starts: int) -> tuple[int, int]:
-    """An episode's start and instance number from `rng` (the same draws in both classes)."""
-    start = int(rng.integers(n_starts)) if n_starts > 1 else 0
-    return start, int(rng.integers(INSTANCE_LIMIT))
+def _draw(rng: np.random.Generator, n_starts: int, start: int | None = None) -> tuple[int, int]:
+    """An episode's start and instance number from `rng` (the same draws in both classes);
+    `start`, if given, replaces the drawn start (the draws are made all the same)."""
+    drawn = int(rng.integers(n_starts)) if n_starts > 1 else 0
+    instance = int(rng.integers(INSTANCE_LIMIT))
+    if start is not None:
+        if not isinstance(start, (int, np.integer)) or not 0 <= start < n_starts:
+            raise ValueError(f"options['start']: {start!r} is not a start index in 0..{n_starts - 1}")
+        drawn = int(start)
+    return drawn, instance
+
+
+def _start_option(options: dict | None):
+    """The start index ``options={"start": k}`` asks a reset for (None: drawn)."""
+    return None if options is None else options.get("start")
 
 
 class ManeuverEnv(gym.Env):
@@ -131,7 +143,7 @@ class ManeuverEnv(gym.Env):
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        start, instance = _draw(self.np_random, self._n_starts)
+        start, instance = _draw(self.np_random, self._n_starts, _start_option(options))
         self.task.restart(0, start, instance)
         self._started = True
         h, m = self.task.target_errors()
@@ -195,7 +207,7 @@ class ManeuverVectorEnv(gym.vector.VectorEnv):
         self._seed(seed)
         starts = np.zeros(self.num_envs, np.int64)
         for i, rng in enumerate(self._rngs):
-            starts[i], instance = _draw(rng, self._n_starts)
+            starts[i], instance = _draw(rng, self._n_starts, _start_option(options))
             self.task.restart(i, int(starts[i]), instance)
         self._autoreset[:] = False
         self._started = True

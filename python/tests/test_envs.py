@@ -79,6 +79,19 @@ def test_the_vector_environment_steps_as_gymnasiums_sync_vector_env(action, star
     assert resets_checked > 0
 
 
+def test_a_reset_can_name_its_start():
+    env = ftma.ManeuverEnv("smoke", starts="eval")
+    assert len(env.task.start_conditions) == 2
+    for k in (0, 1, 1, 0):
+        obs, info = env.reset(options={"start": k})
+        assert info["start"] == k
+        assert info["h_err_ft"] == pytest.approx(env.task.start_conditions[k][0] - env.task.targets[0], abs=0.01)
+    vec = ftma.ManeuverVectorEnv(3, "smoke", starts="eval")
+    assert list(vec.reset(seed=1, options={"start": 1})[1]["start"]) == [1, 1, 1]
+    with pytest.raises(ValueError, match="start"):
+        env.reset(options={"start": 2})
+
+
 def test_make_and_make_vec_build_the_registered_environments():
     env = gym.make(ftma.ENV_ID, config="smoke")
     assert isinstance(env.unwrapped, ftma.ManeuverEnv)
