@@ -13,6 +13,10 @@ cargo clippy --release -p ftma-python -- -D warnings
 cargo test --release "$@"
 # The Python package (python/): built by maturin and installed into the oracle venv, then its
 # tests, against the binary just built and the jsbsim package's aircraft.
-"$FTMA_PYTHON" -m pip install --quiet --disable-pip-version-check ./python pytest
+"$FTMA_PYTHON" -m pip install --quiet --disable-pip-version-check ./python pytest mypy
+# The type stubs (python/ftma/_ftma.pyi) against the built module, and the package and
+# examples against the stubs.
+(cd "$(mktemp -d)" && "$FTMA_PYTHON" -m mypy.stubtest ftma._ftma)
+"$FTMA_PYTHON" -m mypy --ignore-missing-imports --no-error-summary python/ftma examples/python
 JSBSIM_ROOT="${JSBSIM_ROOT:-$("$FTMA_PYTHON" -c 'import jsbsim; print(jsbsim.get_default_root_dir())')}" \
   FTMA_BIN="$PWD/target/release/ftma" "$FTMA_PYTHON" -m pytest -q python/tests

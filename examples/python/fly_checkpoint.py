@@ -29,16 +29,16 @@ gamma = env.task.gamma
 ret, disc = np.zeros(args.envs), np.ones(args.envs)
 alive = np.ones(args.envs, bool)
 altitude = [env.task.get("position/h-sl-ft")]
-results = [None] * args.envs
+results: dict[int, tuple[str, float, float]] = {}
 while alive.any():
     obs, reward, terminated, truncated, info = env.step(policy.act(obs))
     ret += np.where(alive, disc * reward, 0.0)
     disc *= gamma
     altitude.append(np.where(alive, env.task.get("position/h-sl-ft"), np.nan))
-    for i in np.flatnonzero(alive & (terminated | truncated)):
-        results[i] = (info["end"][i], info["h_err_ft"][i], info["mach_err"][i])
-        alive[i] = False
-for i, (end, dh, dm) in enumerate(results):
+    for j in np.flatnonzero(alive & (terminated | truncated)):
+        results[int(j)] = (str(info["end"][j]), float(info["h_err_ft"][j]), float(info["mach_err"][j]))
+        alive[j] = False
+for i, (end, dh, dm) in sorted(results.items()):
     print(f"flight {i} from start {starts[i]}: {end:>10}, return {ret[i]:8.4f}, "
           f"dh {dh:8.1f} ft, dM {dm:+.4f}")
 if args.plot:

@@ -27,8 +27,9 @@ print(f"{args.envs} x {task.aircraft}: {task.steps_per_trial} decisions of {task
 obs, info = env.reset(seed=0)
 env.action_space.seed(0)
 returns = np.zeros(args.envs)
-ended = collections.Counter()
-finished_returns, closest_dh = [], []
+ended: collections.Counter[str] = collections.Counter()
+finished_returns: list[float] = []
+closest_dh: list[float] = []
 for _ in range(args.steps):
     obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
     returns += reward

@@ -141,7 +141,7 @@ class ManeuverEnv(gym.Env):
         self._none = np.full(1, -1, np.int64)
         self._started = False
 
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
+    def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
         start, instance = _draw(self.np_random, self._n_starts, _start_option(options))
         self.task.restart(0, start, instance)
@@ -149,15 +149,16 @@ class ManeuverEnv(gym.Env):
         h, m = self.task.target_errors()
         return self.task.observe()[0], {"h_err_ft": float(h[0]), "mach_err": float(m[0]), "start": start}
 
-    def step(self, action):
+    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if not self._started:
             raise gym.error.ResetNeeded("call reset() before step()")
+        a: np.ndarray
         if self.task.action == "continuous":
             a = np.asarray(action, dtype=np.float32).reshape(1, 2)
         else:
             a = np.asarray(action).reshape(1)
         obs, reward, terminated, truncated, cost, end, h, m = self.task.step(a, self._none, self._none)
-        info = {"h_err_ft": float(h[0]), "mach_err": float(m[0]), "cost": float(cost[0])}
+        info: dict[str, Any] = {"h_err_ft": float(h[0]), "mach_err": float(m[0]), "cost": float(cost[0])}
         if end[0]:
             info["end"] = self.task.end_names[end[0]]
         return obs[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]), info
@@ -194,7 +195,7 @@ class ManeuverVectorEnv(gym.vector.VectorEnv):
         self._autoreset = np.zeros(num_envs, dtype=np.bool_)
         self._started = False
 
-    def _seed(self, seed) -> None:
+    def _seed(self, seed: int | Sequence[int] | None) -> None:
         if seed is None:
             return
         seeds = [seed + i for i in range(self.num_envs)] if isinstance(seed, (int, np.integer)) else list(seed)
@@ -202,7 +203,8 @@ class ManeuverVectorEnv(gym.vector.VectorEnv):
             raise ValueError(f"seed: {len(seeds)} seeds for {self.num_envs} environments")
         self._rngs = [seeding.np_random(int(s))[0] for s in seeds]
 
-    def reset(self, *, seed: int | Sequence[int] | None = None, options: dict | None = None):
+    def reset(self, *, seed: int | Sequence[int] | None = None,
+              options: dict | None = None) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed if isinstance(seed, (int, np.integer)) or seed is None else None)
         self._seed(seed)
         starts = np.zeros(self.num_envs, np.int64)
@@ -217,7 +219,7 @@ class ManeuverVectorEnv(gym.vector.VectorEnv):
                 "start": starts, "_start": every.copy()}
         return self.task.observe(), info
 
-    def step(self, actions):
+    def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         if not self._started:
             raise gym.error.ResetNeeded("call reset() before step()")
         n = self.num_envs
@@ -252,7 +254,8 @@ class ManeuverVectorEnv(gym.vector.VectorEnv):
             self._autoreset = done
         return obs, reward, terminated, truncated, info
 
-    def _reset_now(self, done, obs, info):
+    def _reset_now(self, done: np.ndarray, obs: np.ndarray,
+                   info: dict[str, Any]) -> tuple[np.ndarray, dict[str, Any]]:
         """SAME_STEP: restarts the environments that ended in this step; their final
         observation and info move to ``final_obs`` and ``final_info`` (as `SyncVectorEnv`
         lays them out), and the reset's info (errors, ``start``) replaces theirs."""
