@@ -129,9 +129,9 @@ impl Maneuver {
     /// Altitude and Mach errors to each environment's targets (ft, Mach).
     fn errors(&self) -> (Vec<f64>, Vec<f64>) {
         let b = self.env.batch();
-        let t = self.env.world().targets[0];
         (0..self.n())
             .map(|i| {
+                let t = self.env.target(i);
                 let h = b.get(ftma::fdm::props::b::H_SL_FT, i) as f64 - t[0];
                 let m = b.get(ftma::fdm::props::b::MACH, i) as f64 - t[1];
                 (h, m)

@@ -31,6 +31,8 @@ pub struct StepEnv {
     scorers: Vec<Scorer>,
     /// Decisions since each flight's restart.
     decisions: Vec<usize>,
+    /// The start each flight restarted at.
+    start_of: Vec<usize>,
 }
 
 impl StepEnv {
@@ -38,7 +40,7 @@ impl StepEnv {
     pub fn new(world: World, n: usize) -> Self {
         let batch = Batch::new(world.model.clone(), n);
         let scorers = (0..n).map(|i| Scorer::start(&world, world.targets[0], &batch, i)).collect();
-        let mut env = StepEnv { world, batch, scorers, decisions: vec![0; n] };
+        let mut env = StepEnv { world, batch, scorers, decisions: vec![0; n], start_of: vec![0; n] };
         for i in 0..n {
             env.restart(i, Restart { start: 0, instance: i as u32 }).expect("start 0 exists");
         }
@@ -60,6 +62,11 @@ impl StepEnv {
         self.batch.n
     }
 
+    /// Flight `i`'s targets (altitude ft, Mach): its start's.
+    pub fn target(&self, i: usize) -> [f64; 2] {
+        self.world.targets[self.start_of[i]]
+    }
+
     /// Decisions flight `i` has flown since its restart.
     pub fn decisions(&self, i: usize) -> usize {
         self.decisions[i]
@@ -78,6 +85,7 @@ impl StepEnv {
         self.batch.set(b::INSTANCE, i, r.instance as f32);
         self.scorers[i] = Scorer::start(&self.world, self.world.targets[r.start], &self.batch, i);
         self.decisions[i] = 0;
+        self.start_of[i] = r.start;
         Ok(())
     }
 
