@@ -146,7 +146,7 @@ def evaluate(model, config, what: str) -> None:
     captured = 0
     for k, (h, m, psi) in enumerate(starts):
         ppo = fly(single, lambda o: int(model.predict(o, deterministic=True)[0]), k)
-        hold = fly(single, lambda o: 4, k)
+        hold = fly(single, lambda o: single.task.noop, k)
         captured += ppo["captured"]
         print(f"start {k} ({h:7.1f} ft, M {m:.4f}, {psi:+5.1f} deg): PPO {ppo['end']} after {ppo['steps']}, "
               f"return {ppo['return']:.4f}, dh {ppo['h_err_ft']:+.1f} ft, dM {ppo['mach_err']:+.4f}, "

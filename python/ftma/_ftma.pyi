@@ -46,6 +46,7 @@ class Maneuver:
                  npt.NDArray[np.float64], npt.NDArray[np.int8], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
     n_envs: int
     end_names: list[str]
+    noop: int | None
     obs_dim: int
     inputs: list[str]
     tableau: list[tuple[float, float, float, float]]

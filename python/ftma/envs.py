@@ -4,39 +4,48 @@
 flown together by ftma's executor in one process; `ManeuverEnv(...)` is one of them as a
 `gymnasium.Env`, registered as ``ftma/Maneuver-v0``. Both fly the task `ftma train` flies,
 configured by the same TOML keys (`config`: a file or a preset's name; `set`: overrides).
-
-The task (seed paper §3, configurable): from a trimmed start (default 8,000 ft, Mach 0.6) to
-the targets (default 10,000 ft, Mach 0.65) within the time limit (default 120 s at 10
-decisions per second).
+Without `config` that is ``ftma train``'s default, the embedded scratch-x31a preset (the
+X-31A-class from 8,000 ft / Mach 0.6 to 10,000 ft / Mach 0.65 in 120 s, one decision per
+0.5 s, 5× Table 1's steps, shaping and a capture bonus); ``config="default"`` is the seed
+paper's settings (10 decisions per second, Table 1's steps, Table 3's cost).
 
 * Observation: `Box(-1, 1, (16,), float32)`, the configured `observation.inputs` (the paper's
-  16 state variables by default, or the target-error variant) scaled by their ranges.
-* Action: `Discrete(k)`, an index into the configured tableau (Table 1's five by default:
-  stick ±, throttle ±, no-op), or with ``action="continuous"`` `Box(-1, 1, (2,), float32)`:
-  longitudinal stick and throttle rates as fractions of the tableau's steps per decision.
-* Reward: −reward_scale × cost (the configured cost) + shaping, plus γ × the terminal value
-  on the step that crashes or departs, so the discounted sum of rewards is ftma's task
-  return.
+  16 state variables, or the target-error variant) scaled by their ranges (a non-finite
+  value, of a diverged state, reads 0).
+* Action: `Discrete(k)`, an index into the configured tableau (Table 1: stick ±, throttle ±,
+  no-op; ``task.noop`` is the no-op's index), or with ``action="continuous"``
+  `Box(-1, 1, (2,), float32)`: longitudinal stick and throttle rates as fractions of the
+  tableau's steps per decision (clipped).
+* Reward: −reward_scale × cost (the configured cost) + shaping (and capture bonus), plus γ ×
+  the terminal value on the step that crashes, departs or diverges, so the discounted sum of
+  rewards is the Monte-Carlo return ftma's metrics report (``mc_return``).
 * ``terminated``: crash, departure or a non-finite state; ``truncated``: the time limit.
 * ``info``: ``h_err_ft`` and ``mach_err`` (errors to the targets), ``cost``, and ``end``
   ("time_limit", "crash", "departure", "diverged") on the step an episode ends; a reset's
-  info has ``start`` (the start's index) instead of ``cost``.
+  info has ``start`` (the start's index) and ``instance`` instead of ``cost``.
 * Resets copy a trimmed start state (no re-trim). ``starts="eval"`` also trims the
   evaluation's perturbed starts and draws each episode's start from them uniformly; each
-  episode also draws the number its turbulence and sensor noise are keyed on. Both draws come
-  from the environment's ``np_random`` (seeded by ``reset(seed=...)``), so an episode repeats
-  for the same seed. ``reset(options={"start": k})`` flies from start ``k`` instead (the
-  autoresets after it draw again).
+  episode also draws its instance number, the key of its turbulence and sensor noise. Both
+  draws come from the environment's ``np_random`` (seeded by ``reset(seed=...)``), so an
+  episode repeats for the same seed. ``reset(options={"start": k, "instance": j})`` flies
+  from start ``k`` keyed on ``j`` instead (``ftma eval`` flies its flight ``i`` as instance
+  ``i``); the autoresets after it draw again.
 
-The vector environment autoresets in Gymnasium's ``NEXT_STEP`` mode: the step after an
+The vector environment autoresets in Gymnasium's ``NEXT_STEP`` mode (the step after an
 episode ends returns the new episode's first observation with reward 0, and ignores that
-environment's action. Its environment ``i`` reset with ``seed=s`` draws as a `ManeuverEnv`
-reset with ``seed=s + i``, so it steps exactly as `gymnasium.vector.SyncVectorEnv` of
-`ManeuverEnv`s (tested).
+environment's action), or ``SAME_STEP`` with ``autoreset_mode=``. Its environment ``i``
+reset with ``seed=s`` draws as a `ManeuverEnv` reset with ``seed=s + i``, so it steps exactly
+as `gymnasium.vector.SyncVectorEnv` of `ManeuverEnv`s (tested), ``options["reset_mask"]``
+included. A refused call (bad actions or options) changes nothing, random draws included.
+
+The environments hold native state and cannot be pickled or copied; build them in each
+process (``make_vec(..., vectorization_mode="async")`` does). Forked processes start their
+own worker threads.
 """
 
 from __future__ import annotations
 
+import copy
 import json
 import os
 from typing import Any, Iterable, Mapping, Sequence
@@ -45,7 +54,17 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 from gymnasium.utils import seeding
-from gymnasium.vector import AutoresetMode
+try:
+    from gymnasium.vector import AutoresetMode
+except ImportError:  # gymnasium 1.0: NEXT_STEP only, and no enum for it
+    import enum
+
+    class AutoresetMode(enum.Enum):  # type: ignore[no-redef]
+        """Gymnasium 1.1's autoreset modes, for gymnasium 1.0."""
+
+        NEXT_STEP = "NextStep"
+        SAME_STEP = "SameStep"
+        DISABLED = "Disabled"
 from gymnasium.vector.utils import batch_space
 
 from ._ftma import Maneuver
@@ -77,7 +96,7 @@ def _overrides(set: Mapping[str, Any] | Iterable[str] | None) -> list[str]:
         return []
     if isinstance(set, Mapping):
         return [_override(k, v) for k, v in set.items()]
-    out = list(set)
+    out = [set] if isinstance(set, str) else list(set)
     for s in out:
         if not isinstance(s, str) or "=" not in s:
             raise ValueError(f"set: {s!r} is not a 'key=value' string")
@@ -101,21 +120,37 @@ def _spaces(task: Maneuver) -> tuple[spaces.Box, spaces.Space]:
     return obs, act
 
 
-def _draw(rng: np.random.Generator, n_starts: int, start: int | None = None) -> tuple[int, int]:
+def _options(options: dict | None, n_starts: int) -> tuple[int | None, int | None]:
+    """The start and instance number ``options`` asks a reset for (None: drawn), checked."""
+    options = options or {}
+    start, instance = options.get("start"), options.get("instance")
+    if start is not None and not (isinstance(start, (int, np.integer)) and 0 <= start < n_starts):
+        raise ValueError(f"options['start']: {start!r} is not a start index in 0..{n_starts - 1}")
+    if instance is not None and not (isinstance(instance, (int, np.integer)) and 0 <= instance < INSTANCE_LIMIT):
+        raise ValueError(f"options['instance']: {instance!r} is not an instance number in 0..{INSTANCE_LIMIT - 1}")
+    return (None if start is None else int(start)), (None if instance is None else int(instance))
+
+
+def _draw(rng: np.random.Generator, n_starts: int, start: int | None = None,
+          instance: int | None = None) -> tuple[int, int]:
     """An episode's start and instance number from `rng` (the same draws in both classes);
-    `start`, if given, replaces the drawn start (the draws are made all the same)."""
-    drawn = int(rng.integers(n_starts)) if n_starts > 1 else 0
-    instance = int(rng.integers(INSTANCE_LIMIT))
-    if start is not None:
-        if not isinstance(start, (int, np.integer)) or not 0 <= start < n_starts:
-            raise ValueError(f"options['start']: {start!r} is not a start index in 0..{n_starts - 1}")
-        drawn = int(start)
-    return drawn, instance
+    `start` and `instance`, if given, replace the drawn ones (the draws are made all the
+    same, so the stream does not depend on them)."""
+    drawn_start = int(rng.integers(n_starts)) if n_starts > 1 else 0
+    drawn_instance = int(rng.integers(INSTANCE_LIMIT))
+    return (drawn_start if start is None else int(start)), (drawn_instance if instance is None else int(instance))
 
 
-def _start_option(options: dict | None):
-    """The start index ``options={"start": k}`` asks a reset for (None: drawn)."""
-    return None if options is None else options.get("start")
+def _action_array(task: Maneuver, actions: Any, n: int) -> np.ndarray:
+    """`actions` as the array `task.step` takes: `(n,)` integers or `(n, 2)` floats, or a
+    ValueError naming the shape expected."""
+    a = np.asarray(actions, dtype=np.float32) if task.action == "continuous" else np.asarray(actions)
+    want = (n, 2) if task.action == "continuous" else (n,)
+    if a.shape != want and a.size == int(np.prod(want)) and n == 1:
+        a = a.reshape(want)
+    if a.shape != want:
+        raise ValueError(f"actions: shape {a.shape}, expected {want} ({task.action} actions)")
+    return a
 
 
 class ManeuverEnv(gym.Env):
@@ -139,28 +174,29 @@ class ManeuverEnv(gym.Env):
         self.observation_space, self.action_space = _spaces(self.task)
         self._n_starts = len(self.task.start_conditions)
         self._none = np.full(1, -1, np.int64)
-        self._started = False
+        self._started = self._ended = False
 
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict[str, Any]]:
+        start_opt, instance_opt = _options(options, self._n_starts)
         super().reset(seed=seed)
-        start, instance = _draw(self.np_random, self._n_starts, _start_option(options))
+        start, instance = _draw(self.np_random, self._n_starts, start_opt, instance_opt)
         self.task.restart(0, start, instance)
-        self._started = True
+        self._started, self._ended = True, False
         h, m = self.task.target_errors()
-        return self.task.observe()[0], {"h_err_ft": float(h[0]), "mach_err": float(m[0]), "start": start}
+        info = {"h_err_ft": float(h[0]), "mach_err": float(m[0]), "start": start, "instance": instance}
+        return self.task.observe()[0], info
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if not self._started:
             raise gym.error.ResetNeeded("call reset() before step()")
-        a: np.ndarray
-        if self.task.action == "continuous":
-            a = np.asarray(action, dtype=np.float32).reshape(1, 2)
-        else:
-            a = np.asarray(action).reshape(1)
+        if self._ended:
+            raise gym.error.ResetNeeded("the episode has ended: call reset() before step()")
+        a = _action_array(self.task, action, 1)
         obs, reward, terminated, truncated, cost, end, h, m = self.task.step(a, self._none, self._none)
         info: dict[str, Any] = {"h_err_ft": float(h[0]), "mach_err": float(m[0]), "cost": float(cost[0])}
         if end[0]:
             info["end"] = self.task.end_names[end[0]]
+            self._ended = True
         return obs[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]), info
 
 
@@ -195,44 +231,60 @@ class ManeuverVectorEnv(gym.vector.VectorEnv):
         self._autoreset = np.zeros(num_envs, dtype=np.bool_)
         self._started = False
 
-    def _seed(self, seed: int | Sequence[int] | None) -> None:
+    def _seeded(self, seed: int | Sequence[int | None] | None, mask: np.ndarray) -> list[np.random.Generator]:
+        """The generators after a reset of the environments in `mask` with `seed` (an int:
+        seed + i for environment i; a list: one seed or None per environment; None keeps a
+        generator), checked before anything changes."""
         if seed is None:
-            return
+            return list(self._rngs)
         seeds = [seed + i for i in range(self.num_envs)] if isinstance(seed, (int, np.integer)) else list(seed)
         if len(seeds) != self.num_envs:
             raise ValueError(f"seed: {len(seeds)} seeds for {self.num_envs} environments")
-        self._rngs = [seeding.np_random(int(s))[0] for s in seeds]
+        return [seeding.np_random(int(s))[0] if s is not None and m else rng
+                for rng, s, m in zip(self._rngs, seeds, mask)]
 
-    def reset(self, *, seed: int | Sequence[int] | None = None,
+    def reset(self, *, seed: int | Sequence[int | None] | None = None,
               options: dict | None = None) -> tuple[np.ndarray, dict[str, Any]]:
+        n = self.num_envs
+        options = dict(options or {})
+        mask = options.pop("reset_mask", None)
+        if mask is None:
+            mask = np.ones(n, np.bool_)
+        elif not (isinstance(mask, np.ndarray) and mask.dtype == np.bool_ and mask.shape == (n,) and mask.any()):
+            raise ValueError(f"options['reset_mask']: expected a boolean array of shape ({n},) with a True value")
+        start_opt, instance_opt = _options(options, self._n_starts)
+        rngs = self._seeded(seed, mask)
         super().reset(seed=seed if isinstance(seed, (int, np.integer)) or seed is None else None)
-        self._seed(seed)
-        starts = np.zeros(self.num_envs, np.int64)
-        for i, rng in enumerate(self._rngs):
-            starts[i], instance = _draw(rng, self._n_starts, _start_option(options))
-            self.task.restart(i, int(starts[i]), instance)
-        self._autoreset[:] = False
+        self._rngs = rngs
+        starts = np.zeros(n, np.int64)
+        instances = np.zeros(n, np.int64)
+        for i in np.flatnonzero(mask):
+            starts[i], instances[i] = _draw(self._rngs[i], self._n_starts, start_opt, instance_opt)
+            self.task.restart(int(i), int(starts[i]), int(instances[i]))
+        self._autoreset[mask] = False
         self._started = True
         h, m = self.task.target_errors()
-        every = np.ones(self.num_envs, np.bool_)
-        info = {"h_err_ft": h, "_h_err_ft": every, "mach_err": m, "_mach_err": every.copy(),
-                "start": starts, "_start": every.copy()}
+        info = {"h_err_ft": np.where(mask, h, 0.0), "_h_err_ft": mask.copy(), "mach_err": np.where(mask, m, 0.0),
+                "_mach_err": mask.copy(), "start": starts, "_start": mask.copy(), "instance": instances,
+                "_instance": mask.copy()}
         return self.task.observe(), info
 
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         if not self._started:
             raise gym.error.ResetNeeded("call reset() before step()")
         n = self.num_envs
+        reset = self._autoreset.copy()
+        a = _action_array(self.task, actions, n).copy()
+        a[reset] = 0  # an autoresetting environment's action is ignored, so not checked
         rs = np.full(n, -1, np.int64)
         ri = np.zeros(n, np.int64)
-        for i in np.flatnonzero(self._autoreset):
-            rs[i], ri[i] = _draw(self._rngs[i], self._n_starts)
-        if self.task.action == "continuous":
-            a = np.asarray(actions, dtype=np.float32)
-        else:
-            a = np.asarray(actions)
+        # The draws are made on copies and kept only if the step is not refused.
+        rngs = list(self._rngs)
+        for i in np.flatnonzero(reset):
+            rngs[i] = copy.deepcopy(rngs[i])
+            rs[i], ri[i] = _draw(rngs[i], self._n_starts)
         obs, reward, terminated, truncated, cost, end, h, m = self.task.step(a, rs, ri)
-        reset = self._autoreset.copy()
+        self._rngs = rngs
         acted = ~reset
         info: dict[str, Any] = {"h_err_ft": h, "_h_err_ft": np.ones(n, np.bool_), "mach_err": m,
                                 "_mach_err": np.ones(n, np.bool_)}
@@ -245,8 +297,8 @@ class ManeuverVectorEnv(gym.vector.VectorEnv):
             info["end"] = np.array([names[e] if e else None for e in end], dtype=object)
             info["_end"] = ended
         if reset.any():
-            info["start"] = np.where(reset, rs, 0)
-            info["_start"] = reset
+            info["start"], info["_start"] = np.where(reset, rs, 0), reset
+            info["instance"], info["_instance"] = np.where(reset, ri, 0), reset.copy()
         done = terminated | truncated
         if self.autoreset_mode == AutoresetMode.SAME_STEP and done.any():
             obs, info = self._reset_now(done, obs, info)
@@ -258,7 +310,7 @@ class ManeuverVectorEnv(gym.vector.VectorEnv):
                    info: dict[str, Any]) -> tuple[np.ndarray, dict[str, Any]]:
         """SAME_STEP: restarts the environments that ended in this step; their final
         observation and info move to ``final_obs`` and ``final_info`` (as `SyncVectorEnv`
-        lays them out), and the reset's info (errors, ``start``) replaces theirs."""
+        lays them out), and the reset's info (errors, ``start``, ``instance``) replaces theirs."""
         n = self.num_envs
         final_obs = np.full(n, None, dtype=object)
         final_info: dict[str, Any] = {}
@@ -268,10 +320,11 @@ class ManeuverVectorEnv(gym.vector.VectorEnv):
                 final_info[key] = np.where(mask, info[key], None if info[key].dtype == object else 0)
                 final_info["_" + key] = mask
         starts = np.zeros(n, np.int64)
+        instances = np.zeros(n, np.int64)
         for i in np.flatnonzero(done):
             final_obs[i] = obs[i].copy()
-            starts[i], instance = _draw(self._rngs[i], self._n_starts)
-            self.task.restart(int(i), int(starts[i]), instance)
+            starts[i], instances[i] = _draw(self._rngs[i], self._n_starts)
+            self.task.restart(int(i), int(starts[i]), int(instances[i]))
         obs = self.task.observe()
         h, m = self.task.target_errors()
         info["h_err_ft"], info["mach_err"] = h, m
@@ -284,6 +337,7 @@ class ManeuverVectorEnv(gym.vector.VectorEnv):
                 else:
                     del info[key], info["_" + key]
         info["start"], info["_start"] = starts, done.copy()
+        info["instance"], info["_instance"] = instances, done.copy()
         info["final_obs"], info["_final_obs"] = final_obs, done.copy()
         info["final_info"], info["_final_info"] = final_info, done.copy()
         self._autoreset[:] = False

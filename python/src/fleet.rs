@@ -6,6 +6,7 @@
 
 use crate::arrays::{finite_values, matrix};
 use crate::errors::py_err;
+use crate::pool;
 use ftma::cli::{AircraftIc, TrimChoice};
 use ftma::fdm::cpu::{Batch, Mode, DT};
 use ftma::fdm::ir::Slot;
@@ -59,9 +60,16 @@ impl Fleet {
             return Err(PyValueError::new_err("n must be at least 1"));
         }
         let ic = AircraftIc { jsbsim_root, ..AircraftIc::level(aircraft, 8000.0, 0.6) };
-        let (one, _) = py.allow_threads(|| ftma::commands::aircraft_start::start(&ic, TrimChoice::None)).map_err(py_err)?;
-        let mut batch = Batch::new(one.model.clone(), n);
-        Self::fill(&mut batch, &one.lane_state(0));
+        let batch = py
+            .allow_threads(|| {
+                pool::run(|| -> Result<Batch, ftma::Error> {
+                    let (one, _) = ftma::commands::aircraft_start::start(&ic, TrimChoice::None)?;
+                    let mut batch = Batch::new(one.model.clone(), n);
+                    Self::fill(&mut batch, &one.lane_state(0));
+                    Ok(batch)
+                })
+            })?
+            .map_err(py_err)?;
         Ok(Fleet { batch, ic })
     }
 
@@ -100,9 +108,17 @@ impl Fleet {
             init_prop: init_props.unwrap_or_default().into_iter().map(|(k, v)| format!("{k}={v}")).collect(),
             ..self.ic.clone()
         };
-        let (one, result) = py.allow_threads(|| ftma::commands::aircraft_start::start(&ic, choice)).map_err(py_err)?;
-        let mut batch = Batch::new(one.model.clone(), self.batch.n);
-        Self::fill(&mut batch, &one.lane_state(0));
+        let n = self.batch.n;
+        let (batch, result) = py
+            .allow_threads(|| {
+                pool::run(|| -> Result<_, ftma::Error> {
+                    let (one, result) = ftma::commands::aircraft_start::start(&ic, choice)?;
+                    let mut batch = Batch::new(one.model.clone(), n);
+                    Self::fill(&mut batch, &one.lane_state(0));
+                    Ok((batch, result))
+                })
+            })?
+            .map_err(py_err)?;
         self.batch = batch;
         let d = PyDict::new(py);
         if let Some(r) = result {
@@ -150,9 +166,9 @@ impl Fleet {
 
     /// Flies every instance `frames` frames (of 1/120 s) ahead, without the GIL.
     #[pyo3(signature = (frames=1))]
-    fn step(&mut self, py: Python<'_>, frames: usize) {
+    fn step(&mut self, py: Python<'_>, frames: usize) -> PyResult<()> {
         let batch = &mut self.batch;
-        py.allow_threads(|| batch.run(frames, Mode::RUN));
+        py.allow_threads(|| pool::run(|| batch.run(frames, Mode::RUN)))
     }
 
     /// Every instance's whole state (every slot, the executor's float32 values) as an

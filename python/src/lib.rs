@@ -2,13 +2,15 @@
 //! executor ([`fleet`]: `ftma.Fleet`), the maneuvering task stepped one decision at a time
 //! for the Gymnasium environments ([`maneuver`]: `ftma._ftma.Maneuver`), and trained
 //! policies from ftma checkpoints ([`policy`]: `ftma.Policy`). Errors are Python exceptions
-//! naming the property, file or value ([`errors`]); a refused call changes nothing.
+//! naming the property, file or value ([`errors`]); a refused call changes nothing. Parallel
+//! work runs on this process's own worker threads ([`pool`]), so a forked child works too.
 
 mod arrays;
 mod errors;
 mod fleet;
 mod maneuver;
 mod policy;
+mod pool;
 
 use pyo3::prelude::*;
 

@@ -9,30 +9,23 @@
 
 use crate::arrays::{finite_rows, integers, matrix};
 use crate::errors::py_err;
+use crate::pool;
 use ftma::backend::step_env::{Restart, StepEnv};
 use ftma::config::{Layers, TrainConfig};
 use ftma::task::actions::Action;
 use ftma::task::observation::N;
 use ftma::task::termination::End;
 use ftma::train::returns::Scales;
-use ftma::train::setup::{scales, start_conditions, trimmed_state, world_of};
+use ftma::train::setup::{start_conditions, trimmed_states, world_of};
 use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::{PyIndexError, PyValueError};
 use pyo3::prelude::*;
 use std::path::PathBuf;
 use std::sync::Arc;
 
-/// The end codes of `step` (index = code): 0 none, then the ends by their names.
-const END_NAMES: [&str; 5] = ["", "time_limit", "crash", "departure", "diverged"];
-
+/// The code of an end in `step`'s `end` array: 0 none, else 1 + its place in [`End::ALL`].
 fn end_code(e: Option<End>) -> i8 {
-    match e {
-        None => 0,
-        Some(End::TimeLimit) => 1,
-        Some(End::Crash) => 2,
-        Some(End::Departure) => 3,
-        Some(End::Diverged) => 4,
-    }
+    e.and_then(|e| End::ALL.iter().position(|&x| x == e)).map_or(0, |k| k as i8 + 1)
 }
 
 /// How actions are given.
@@ -120,9 +113,10 @@ impl Maneuver {
             .collect()
     }
 
-    /// Every environment's scaled observation, `(n, 16)` float32.
+    /// Every environment's scaled observation, `(n, 16)` float32 (a non-finite value, of a
+    /// diverged state, as 0, so the observation stays in its space).
     fn observations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
-        let flat: Vec<f32> = (0..self.n()).flat_map(|i| self.env.observation(i)).collect();
+        let flat: Vec<f32> = (0..self.n()).flat_map(|i| self.env.observation(i)).map(|x| if x.is_finite() { x } else { 0.0 }).collect();
         matrix(py, flat, self.n(), N)
     }
 
@@ -189,19 +183,21 @@ impl Maneuver {
             other => return Err(PyValueError::new_err(format!("starts {other:?}: expected \"nominal\" or \"eval\""))),
         };
         let cfg = resolve(config, config_toml, set.unwrap_or_default()).map_err(py_err)?;
-        let built = py.allow_threads(|| -> Result<_, ftma::Error> {
-            let model = Arc::new(ftma::train::Setup::load_model(&cfg)?);
-            let mut conditions = start_conditions(&cfg);
-            if !eval_starts {
-                conditions.truncate(1);
-            }
-            let states = conditions.iter().map(|c| trimmed_state(&model, &cfg, c[0], c[1], c[2])).collect::<Result<Vec<_>, _>>()?;
-            Ok((world_of(&cfg, model, states), conditions))
-        });
-        let (world, conditions) = built.map_err(py_err)?;
-        let (reward_scale, terminal_value) = scales(&cfg);
-        let scales = Scales { reward_scale, terminal_value, gamma: cfg.learning.gamma };
-        Ok(Maneuver { env: StepEnv::new(world, n), cfg, scales, kind, starts: conditions })
+        let built = py.allow_threads(|| {
+            pool::run(|| -> Result<_, ftma::Error> {
+                let model = Arc::new(ftma::train::Setup::load_model(&cfg)?);
+                let mut conditions = start_conditions(&cfg);
+                if !eval_starts {
+                    conditions.truncate(1);
+                }
+                let states = trimmed_states(&model, &cfg, &conditions)?;
+                let world = world_of(&cfg, model, states);
+                Ok((StepEnv::new(world, n), conditions))
+            })
+        })?;
+        let (env, conditions) = built.map_err(py_err)?;
+        let scales = Scales::of(&cfg);
+        Ok(Maneuver { env, cfg, scales, kind, starts: conditions })
     }
 
     /// Every environment's observation scaled to [−1, 1] (clamped), `(n, 16)` float32.
@@ -257,23 +253,23 @@ impl Maneuver {
         let actions = self.actions(actions)?;
         let restarts = self.restarts(restart_starts, restart_instances)?;
         let env = &mut self.env;
-        let scored = py.allow_threads(|| env.step(&actions, &restarts)).map_err(py_err)?;
+        let scored = py.allow_threads(|| pool::run(|| env.step(&actions, &restarts)))?.map_err(py_err)?;
         let sc = self.scales;
         let n = self.n();
         let (mut reward, mut terminated, mut truncated) = (vec![0.0; n], vec![false; n], vec![false; n]);
         let (mut cost, mut end) = (vec![0.0; n], vec![0i8; n]);
         for (i, s) in scored.iter().enumerate() {
             let Some(s) = s else { continue };
-            reward[i] = -sc.reward_scale * s.cost + s.shaping;
+            // A non-finite state (it ends the episode as diverged) can leave the shaping
+            // term NaN; the environments give 0 there, as the trial loop gives the cost.
+            let shaping = if s.shaping.is_finite() { s.shaping } else { 0.0 };
+            reward[i] = sc.reward(s.cost, shaping);
             if let Some(e) = s.end {
-                if e.terminal() {
-                    // The value of the terminal state, one decision on (so the discounted
-                    // sum of rewards is ftma's task return).
-                    reward[i] += sc.gamma * sc.terminal_value;
-                    terminated[i] = true;
-                } else {
-                    truncated[i] = true;
-                }
+                // The value of the state it ended in, one decision on, so the discounted
+                // sum of rewards is ftma's Monte-Carlo return (`mc_return`).
+                reward[i] += sc.gamma * sc.end_value(e);
+                terminated[i] = e.terminal();
+                truncated[i] = !e.terminal();
             }
             cost[i] = s.cost;
             end[i] = end_code(s.end);
@@ -300,7 +296,13 @@ impl Maneuver {
     /// The names of `step`'s end codes (index = code; 0 is "").
     #[getter]
     fn end_names(&self) -> Vec<&'static str> {
-        END_NAMES.to_vec()
+        std::iter::once("").chain(End::ALL.iter().map(|e| e.name())).collect()
+    }
+
+    /// The tableau's no-op (the hold-trim action), if it has one.
+    #[getter]
+    fn noop(&self) -> Option<usize> {
+        ftma::task::actions::noop_index(&self.env.world().tableau)
     }
 
     /// The observation's length (16).
@@ -368,8 +370,8 @@ impl Maneuver {
         self.scales.reward_scale
     }
 
-    /// The value of a crash or departure (reward units; `gamma` × it is added to the last
-    /// reward of a terminated episode).
+    /// The value of a crash, departure or divergence (reward units; `gamma` × it is added to
+    /// the last reward of a terminated episode).
     #[getter]
     fn terminal_value(&self) -> f64 {
         self.scales.terminal_value

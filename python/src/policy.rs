@@ -9,6 +9,7 @@ use ftma::agent::policy::greedy;
 use ftma::config::TrainConfig;
 use ftma::task::observation::N;
 use ftma::train::checkpoint::load_trained;
+use ftma::train::setup::tableau_of;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use std::path::PathBuf;
@@ -41,9 +42,7 @@ impl Policy {
     #[staticmethod]
     fn load(py: Python<'_>, checkpoint: PathBuf) -> PyResult<Self> {
         let t = py.allow_threads(|| load_trained(&checkpoint)).map_err(py_err)?;
-        let p = &t.config.policy;
-        let actions = p.tableau.actions(p.stick_step as f32, p.throttle_step as f32, p.fine_step_fraction as f32).len();
-        t.check_tableau(&checkpoint, actions).map_err(py_err)?;
+        t.check_tableau(&checkpoint, tableau_of(&t.config).len()).map_err(py_err)?;
         Ok(Policy { net: t.net, cfg: t.config, agent: t.agent, trials: t.trials, path: checkpoint })
     }
 

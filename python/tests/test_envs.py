@@ -9,6 +9,7 @@ The environments fly ftma's own X-31A-class model (embedded in ftma, no JSBSim n
 
 import json
 import subprocess
+import sys
 
 import gymnasium as gym
 import numpy as np
@@ -56,6 +57,12 @@ def test_the_vector_environment_steps_as_gymnasiums_sync_vector_env(action, star
     ends = {"time_limit": 0, "crash": 0}
     resets_checked = 0
     for k in range(steps):
+        if k == 50:
+            # A masked reset, with a seed for one of the two environments it resets.
+            mask = np.array([True, False, True])
+            a = ours.reset(seed=[7, None, None], options={"reset_mask": mask})
+            b = sync.reset(seed=[7, None, None], options={"reset_mask": mask.copy()})
+            assert data_equivalence(a, b, exact=True), (a, b)
         act = ours.action_space.sample()
         a, b = ours.step(act), sync.step(act)
         assert data_equivalence(a, b, exact=True), f"step {k}:\n{a}\n{b}"
@@ -105,9 +112,10 @@ def _discounted(rewards, gamma):
     return sum(r * gamma**t for t, r in enumerate(rewards))
 
 
-def _fly(env, pick):
-    """One episode of a single-environment `env` (reset with seed 0), actions by `pick(obs)`."""
-    obs, _ = env.reset(seed=0)
+def _fly(env, pick, instance=0):
+    """One episode of a single-environment `env` from its nominal start, keyed on `instance`
+    (``ftma eval`` flies its flight 0 as instance 0), actions by `pick(obs)`."""
+    obs, _ = env.reset(seed=0, options={"start": 0, "instance": instance})
     rewards, costs, info = [], [], {}
     while True:
         obs, r, terminated, truncated, info = env.step(pick(obs))
@@ -117,11 +125,20 @@ def _fly(env, pick):
             return rewards, costs, info
 
 
+# The smoke preset as it is (its agent departs: the terminal value is in what agrees), and
+# with shaping, a capture bonus and moderate turbulence (all of them in what agrees).
+PLAIN: list[str] = []
+SHAPED_TURBULENT = ["cost.shaping_weight=0.05", "cost.capture_bonus=0.03",
+                    "aircraft.init_props.atmosphere/turbulence/milspec/severity=4"]
+
+
 @needs_binary
-def test_a_checkpoint_flown_in_python_returns_what_ftma_eval_reports(tmp_path):
+@pytest.mark.parametrize("sets", [PLAIN, SHAPED_TURBULENT], ids=["plain", "shaped-turbulent"])
+def test_a_checkpoint_flown_in_python_returns_what_ftma_eval_reports(tmp_path, sets):
     out = tmp_path / "run"
     subprocess.run([FTMA_BIN, "train", "--config", "smoke", "--set", "agents=1", "--set", "trials=2",
-                    "--out", str(out), "--quiet"], check=True, capture_output=True)
+                    *[a for k in sets for a in ("--set", k)], "--out", str(out), "--quiet"],
+                   check=True, capture_output=True)
     ckpt = out / "checkpoints" / "agent000.safetensors"
     rows = json.loads(subprocess.run([FTMA_BIN, "eval", "--checkpoint", str(ckpt), "--trials", "1"], check=True,
                                      capture_output=True, text=True).stdout)
@@ -133,7 +150,7 @@ def test_a_checkpoint_flown_in_python_returns_what_ftma_eval_reports(tmp_path):
         if row["kind"] == "eval":
             rewards, costs, info = _fly(env, lambda o: int(policy.act(o)[0]))
         elif row["kind"] == "noop":
-            rewards, costs, info = _fly(env, lambda o: 4)
+            rewards, costs, info = _fly(env, lambda o: env.task.noop)
         else:
             continue
         assert len(rewards) == row["steps"], row["kind"]
@@ -141,9 +158,14 @@ def test_a_checkpoint_flown_in_python_returns_what_ftma_eval_reports(tmp_path):
         assert sum(costs) == pytest.approx(row["total_cost"], rel=1e-12), row["kind"]
         assert _discounted(rewards, gamma) == pytest.approx(row["mc_return"], rel=1e-12), row["kind"]
         assert abs(info["h_err_ft"]) == pytest.approx(row["final_abs_dh_ft"], rel=1e-12)
-    # The trained agent's flight here ends terminally (departure or crash), so the terminal
-    # value is part of what agreed.
-    assert any(r["kind"] == "eval" and r["end"] != "time_limit" for r in rows)
+    if sets == PLAIN:
+        # The agent's flight ends terminally, so the terminal value is part of what agreed.
+        assert any(r["kind"] == "eval" and r["end"] != "time_limit" for r in rows)
+    else:
+        # The air is turbulent: another instance flies other gusts, another return.
+        noop = next(r for r in rows if r["kind"] == "noop")
+        other, _, _ = _fly(env, lambda o: env.task.noop, instance=1)
+        assert _discounted(other, gamma) != pytest.approx(noop["mc_return"], rel=1e-9)
     # Q-values of a batch: one row per observation, the greedy action their argmax.
     obs = np.stack([env.reset(seed=s)[0] for s in range(3)])
     q = policy.q(obs)
@@ -152,9 +174,12 @@ def test_a_checkpoint_flown_in_python_returns_what_ftma_eval_reports(tmp_path):
 
 
 def test_a_bad_checkpoint_is_refused_naming_the_file(tmp_path):
-    with pytest.raises(ValueError, match="no such file"):
+    with pytest.raises(FileNotFoundError, match="agent000.safetensors: no such file"):
         ftma.Policy.load(tmp_path / "agent000.safetensors")
     bad = tmp_path / "agent000.safetensors"
+    bad.write_bytes(b"not a checkpoint")
+    with pytest.raises(FileNotFoundError, match="agent000.json: the sidecar"):
+        ftma.Policy.load(bad)
     bad.write_bytes(b"not a checkpoint")
     (tmp_path / "agent000.json").write_text("{}")
     with pytest.raises(ValueError, match="agent000"):
@@ -165,8 +190,11 @@ def test_bad_input_raises_and_leaves_the_environments_usable():
     env = ftma.ManeuverVectorEnv(2, "smoke")
     twin = ftma.ManeuverVectorEnv(2, "smoke")
     env.reset(seed=3), twin.reset(seed=3)
-    with pytest.raises(ValueError, match="3 values for 2 environments"):
+    with pytest.raises(ValueError, match=r"shape \(3,\), expected \(2,\)"):
         env.step(np.array([0, 1, 2]))
+    none = np.full(2, -1, np.int64)
+    with pytest.raises(ValueError, match="3 values for 2 environments"):
+        env.task.step(np.array([0, 1, 2]), none, none)
     with pytest.raises(ValueError, match="action 9 of environment 1"):
         env.step(np.array([0, 9]))
     with pytest.raises(ValueError, match="action -1 of environment 0"):
@@ -175,11 +203,25 @@ def test_bad_input_raises_and_leaves_the_environments_usable():
         env.step(np.array([0.5, 1.0]))
     # Nothing changed: the next step equals the twin's.
     assert data_equivalence(env.step(np.array([0, 2])), twin.step(np.array([0, 2])), exact=True)
+    # With an autoreset pending, a refused step draws nothing (the next starts are the
+    # twin's), and the resetting environment's action is ignored, not checked.
+    short, short_twin = (ftma.ManeuverVectorEnv(2, "smoke", set=SHORT, starts="eval") for _ in range(2))
+    for e in (short, short_twin):
+        e.reset(seed=5)
+        for _ in range(30):
+            e.step(np.array([4, 4]))
+    assert short._autoreset.all()
+    for _ in range(3):
+        with pytest.raises(ValueError):
+            short.step(np.array([[0, 0]]))
+    a = short.step(np.array([-1, 99]))
+    assert data_equivalence(a, short_twin.step(np.array([4, 4])), exact=True)
+    assert "start" in a[4]
     cont = ftma.ManeuverVectorEnv(2, "smoke", action="continuous")
     cont.reset(seed=0)
     with pytest.raises(ValueError, match="not finite"):
         cont.step(np.array([[0.1, np.nan], [0.0, 0.0]], np.float32))
-    with pytest.raises(ValueError, match=r"shape \[2, 3\]"):
+    with pytest.raises(ValueError, match=r"shape \(2, 3\), expected \(2, 2\)"):
         cont.step(np.zeros((2, 3), np.float32))
     with pytest.raises(ValueError, match="unknown key"):
         ftma.ManeuverVectorEnv(1, "smoke", set={"task.no_such_key": 1})
@@ -191,5 +233,35 @@ def test_bad_input_raises_and_leaves_the_environments_usable():
         ftma.ManeuverVectorEnv(1, "smoke", set={"aircraft.name": "no-such-aircraft"})
     with pytest.raises(ValueError, match="starts"):
         ftma.ManeuverVectorEnv(1, "smoke", starts="everywhere")
+    with pytest.raises(ValueError, match="reset_mask"):
+        env.reset(options={"reset_mask": np.array([1, 0])})
+    with pytest.raises(ValueError, match="options\\['instance'\\]"):
+        env.reset(options={"instance": -1})
     with pytest.raises(gym.error.ResetNeeded):
         ftma.ManeuverEnv("smoke").step(0)
+    # An ended episode needs a reset.
+    single = ftma.ManeuverEnv("smoke", set=SHORT)
+    single.reset(seed=0)
+    while not any(single.step(single.task.noop)[2:4]):
+        pass
+    with pytest.raises(gym.error.ResetNeeded, match="ended"):
+        single.step(single.task.noop)
+
+
+def test_async_vector_env_of_forked_processes_runs():
+    # Gymnasium's AsyncVectorEnv forks its workers (Linux's default start) after building an
+    # environment in the parent; each child must start its own worker threads, not wait on
+    # the parent's (which a fork does not copy). In a subprocess, so a hang is a timeout.
+    script = (
+        "import gymnasium as gym, numpy as np, ftma\n"
+        "ftma.ManeuverVectorEnv(4, 'smoke').reset(seed=0)\n"  # the parent's threads start
+        "envs = gym.make_vec(ftma.ENV_ID, num_envs=2, vectorization_mode='async', config='smoke',\n"
+        "                    vector_kwargs={'context': 'fork'})\n"
+        "obs, _ = envs.reset(seed=0)\n"
+        "for _ in range(5):\n"
+        "    obs, r, te, tr, info = envs.step(np.array([0, 2]))\n"
+        "envs.close()\n"
+        "print(obs.shape)\n")
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.strip().endswith("(2, 16)")

@@ -43,13 +43,10 @@ pub fn eval(a: &EvalArgs, device: &DeviceArgs) -> Result<String, Error> {
     eval_on(a, &backend)
 }
 
-/// The checkpoint and its JSON sidecar exist (checked before a backend is chosen).
+/// The checkpoint and its JSON sidecar exist (checked before a backend is chosen; a usage
+/// error naming `--checkpoint` and the missing file).
 fn check_checkpoint_files(a: &EvalArgs) -> Result<(), Error> {
-    if !a.checkpoint.is_file() || !checkpoint::sidecar_of(&a.checkpoint).is_file() {
-        // The loader's error names the missing file.
-        checkpoint::load_trained(&a.checkpoint)?;
-    }
-    Ok(())
+    checkpoint::check_files(&a.checkpoint).map_err(|e| Error::Usage(format!("--checkpoint {e}")))
 }
 
 /// Evaluates the checkpoint of `a` on `backend` (the ACMI export shares it).
@@ -57,6 +54,7 @@ pub fn eval_on(a: &EvalArgs, backend: &Backend) -> Result<String, Error> {
     if a.trials == 0 {
         return Err(Error::Usage("--trials must be at least 1".into()));
     }
+    check_checkpoint_files(a)?;
     let loaded = checkpoint::load_trained(&a.checkpoint)?;
     let trained = &loaded.config;
     // The flags laid over the checkpoint's configuration, refused where the policy cannot

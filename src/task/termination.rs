@@ -19,6 +19,10 @@ pub enum End {
 }
 
 impl End {
+    /// Every end, in the order of their codes in the Python package (1, 2, …; 0 is "not
+    /// ended").
+    pub const ALL: [End; 4] = [End::TimeLimit, End::Crash, End::Departure, End::Diverged];
+
     /// Whether the final state is terminal (its value is the terminal value, no bootstrap).
     pub fn terminal(self) -> bool {
         !matches!(self, End::TimeLimit)

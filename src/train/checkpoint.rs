@@ -226,25 +226,28 @@ pub fn sidecar_of(checkpoint: &Path) -> std::path::PathBuf {
     checkpoint.with_extension("json")
 }
 
+/// Refuses a checkpoint that is not there, or whose sidecar is not (a not-found I/O error
+/// naming the missing file).
+pub fn check_files(checkpoint: &Path) -> Result<(), Error> {
+    let missing = |path: &Path, why: String| Err(Error::io(path, std::io::Error::new(std::io::ErrorKind::NotFound, why)));
+    if !checkpoint.is_file() {
+        return missing(checkpoint, "no such file (ftma train writes DIR/checkpoints/agentNNN.safetensors)".into());
+    }
+    let side_path = sidecar_of(checkpoint);
+    if !side_path.is_file() {
+        let why = format!("the sidecar of {} (config and agent, written beside it by ftma train) is missing", checkpoint.display());
+        return missing(&side_path, why);
+    }
+    Ok(())
+}
+
 /// Loads the agent at `checkpoint` (an `agentNNN.safetensors` with its `.json` sidecar beside
 /// it) and checks that the weights belong to the sidecar: the aircraft, agent, trials and
 /// network size recorded in the file equal the sidecar's and its configuration's. Errors
 /// name the file and what is wrong.
 pub fn load_trained(checkpoint: &Path) -> Result<Trained, Error> {
-    if !checkpoint.is_file() {
-        return Err(Error::Usage(format!(
-            "--checkpoint {}: no such file (ftma train writes DIR/checkpoints/agentNNN.safetensors)",
-            checkpoint.display()
-        )));
-    }
+    check_files(checkpoint)?;
     let side_path = sidecar_of(checkpoint);
-    if !side_path.is_file() {
-        return Err(Error::Usage(format!(
-            "--checkpoint {}: its sidecar {} (config and agent, written beside it by ftma train) is missing",
-            checkpoint.display(),
-            side_path.display()
-        )));
-    }
     let side: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&side_path).map_err(|e| Error::io(&side_path, e))?)
         .map_err(|e| Error::Config(format!("{}: {e}", side_path.display())))?;
     let config: crate::config::TrainConfig =

@@ -17,6 +17,31 @@ pub struct Scales {
     pub gamma: f64,
 }
 
+impl Scales {
+    /// A configuration's scales: its reward scale and terminal value (given, or derived as
+    /// [`crate::train::setup::scales`] derives them) and its discount.
+    pub fn of(cfg: &crate::config::TrainConfig) -> Self {
+        let (reward_scale, terminal_value) = crate::train::setup::scales(cfg);
+        Scales { reward_scale, terminal_value, gamma: cfg.learning.gamma }
+    }
+
+    /// The reward of a step of raw cost `cost` and shaping term `shaping` (reward units):
+    /// −scale × cost + shaping.
+    pub fn reward(&self, cost: f64, shaping: f64) -> f64 {
+        -self.reward_scale * cost + shaping
+    }
+
+    /// The value of the state a flight ended in: the terminal value after a crash,
+    /// departure or divergence, 0 at the time limit (where a return bootstraps instead).
+    pub fn end_value(&self, end: End) -> f64 {
+        if end.terminal() {
+            self.terminal_value
+        } else {
+            0.0
+        }
+    }
+}
+
 impl Setup {
     /// The run configuration's scales (used for the baselines).
     pub fn scales(&self) -> Scales {
@@ -26,7 +51,7 @@ impl Setup {
 
 /// The rewards of an episode (reward units).
 pub fn rewards(sc: &Scales, ep: &Episode) -> Vec<f64> {
-    ep.steps.iter().map(|s| -sc.reward_scale * s.cost + s.shaping).collect()
+    ep.steps.iter().map(|s| sc.reward(s.cost, s.shaping)).collect()
 }
 
 /// Metrics of a flight that do not depend on the learner.
@@ -39,8 +64,7 @@ pub fn flight_metrics(setup: &Setup, sc: &Scales, ep: &Episode, agent: usize, tr
         mc += disc * v;
         disc *= gamma;
     }
-    let end_value = if ep.end.terminal() { sc.terminal_value } else { 0.0 };
-    let mc_return = mc + disc * end_value;
+    let mc_return = mc + disc * sc.end_value(ep.end);
     let boot = if ep.end.terminal() { sc.terminal_value } else { ep.final_q.iter().copied().fold(f32::NEG_INFINITY, f32::max) as f64 };
     let mc_return_bootstrapped = mc + disc * if boot.is_finite() { boot } else { 0.0 };
     let t = &setup.cfg.task;

@@ -83,7 +83,7 @@ impl Setup {
     /// so a GPU rollout keeps its compiled batch across them).
     pub fn with_model(cfg: TrainConfig, model: Arc<Model>) -> Result<Self, Error> {
         let start_conditions = start_conditions(&cfg);
-        let starts = start_conditions.iter().map(|c| trimmed_state(&model, &cfg, c[0], c[1], c[2])).collect::<Result<Vec<_>, _>>()?;
+        let starts = trimmed_states(&model, &cfg, &start_conditions)?;
         let world = world_of(&cfg, model, starts);
         let (reward_scale, terminal_value) = scales(&cfg);
         let mut setup = Setup {
@@ -110,54 +110,59 @@ impl Setup {
 /// start, then `eval.perturbed` starts spread by the evaluation's spreads (drawn from the
 /// run's seed, so every run and `ftma eval` of a configuration flies the same ones).
 pub fn start_conditions(cfg: &TrainConfig) -> Vec<[f64; 3]> {
-    let (t, e) = (&cfg.task, &cfg.eval);
+    let t = &cfg.task;
     let mut out = vec![[t.start_altitude_ft, t.start_mach, 0.0]];
-    let mut rng = Pcg32::new(cfg.seed, 0x5eed_0e7a);
-    for _ in 0..e.perturbed {
-        out.push([
-            t.start_altitude_ft + rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_altitude_ft,
-            t.start_mach + rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_mach,
-            rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_heading_deg,
-        ]);
-    }
+    out.extend(perturbed_conditions(cfg, 0x5eed_0e7a, cfg.eval.perturbed, true));
     out
+}
+
+/// `n` starts (altitude ft, Mach, heading deg) about the nominal one, spread by the
+/// evaluation's spreads with the random numbers of `stream` under the run's seed; headings
+/// are drawn too if `with_heading` (else 0, and not drawn).
+fn perturbed_conditions(cfg: &TrainConfig, stream: u64, n: usize, with_heading: bool) -> Vec<[f64; 3]> {
+    let (t, e) = (&cfg.task, &cfg.eval);
+    let mut rng = Pcg32::new(cfg.seed, stream);
+    (0..n)
+        .map(|_| {
+            let alt = t.start_altitude_ft + rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_altitude_ft;
+            let mach = t.start_mach + rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_mach;
+            let heading = if with_heading { rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_heading_deg } else { 0.0 };
+            [alt, mach, heading]
+        })
+        .collect()
+}
+
+/// The trimmed start state of each of `conditions` (altitude ft, Mach, heading deg).
+pub fn trimmed_states(model: &Arc<Model>, cfg: &TrainConfig, conditions: &[[f64; 3]]) -> Result<Vec<Vec<f32>>, Error> {
+    conditions.iter().map(|c| trimmed_state(model, cfg, c[0], c[1], c[2])).collect()
+}
+
+/// The action tableau `cfg.policy` configures.
+pub fn tableau_of(cfg: &TrainConfig) -> Vec<crate::task::actions::Action> {
+    let p = &cfg.policy;
+    p.tableau.actions(p.stick_step as f32, p.throttle_step as f32, p.fine_step_fraction as f32)
 }
 
 /// The task's world under `cfg` on `model` from `starts`.
 pub fn world_of(cfg: &TrainConfig, model: Arc<Model>, starts: Vec<Vec<f32>>) -> World {
-    let p = &cfg.policy;
-    let tableau = p.tableau.actions(p.stick_step as f32, p.throttle_step as f32, p.fine_step_fraction as f32);
-    World::new(model, starts, &cfg.task, &cfg.cost, &cfg.observation, tableau, cfg.learning.gamma)
+    World::new(model, starts, &cfg.task, &cfg.cost, &cfg.observation, tableau_of(cfg), cfg.learning.gamma)
 }
 
 /// The batch learner's training world: the nominal start, then `pqn.train_starts` starts
 /// perturbed by the evaluation's spreads with their own random numbers.
 fn training_world(setup: &Setup) -> Result<World, Error> {
     let cfg = &setup.cfg;
-    let (t, e) = (&cfg.task, &cfg.eval);
-    let mut rng = Pcg32::new(cfg.seed, 0x7a1_57a7);
+    let conditions = perturbed_conditions(cfg, 0x7a1_57a7, cfg.pqn.train_starts, true);
     let mut starts = vec![setup.world.starts[0].clone()];
-    for _ in 0..cfg.pqn.train_starts {
-        let alt = t.start_altitude_ft + rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_altitude_ft;
-        let mach = t.start_mach + rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_mach;
-        let heading = rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_heading_deg;
-        starts.push(trimmed_state(&setup.world.model, cfg, alt, mach, heading)?);
-    }
+    starts.extend(trimmed_states(&setup.world.model, cfg, &conditions)?);
     Ok(setup.world.with_starts(starts))
 }
 
 /// Flies the teacher (the proportional controller) from perturbed starts.
 fn teacher_flights(setup: &Setup) -> Result<Vec<Episode>, Error> {
     let cfg = &setup.cfg;
-    let t = &cfg.task;
-    let e = &cfg.eval;
-    let mut rng = Pcg32::new(cfg.seed, 0x7eac_4e75);
-    let mut starts = Vec::new();
-    for _ in 0..cfg.learning.teacher_flights {
-        let alt = t.start_altitude_ft + rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_altitude_ft;
-        let mach = t.start_mach + rng.sample(Span(-1.0, 1.0)) as f64 * e.spread_mach;
-        starts.push(trimmed_state(&setup.world.model, cfg, alt, mach, 0.0)?);
-    }
+    let conditions = perturbed_conditions(cfg, 0x7eac_4e75, cfg.learning.teacher_flights, false);
+    let starts = trimmed_states(&setup.world.model, cfg, &conditions)?;
     let n = starts.len();
     let world = setup.world.with_starts(starts);
     Ok(cpu::fly(&world, &Pilots::Proportional(cfg.baseline), &Flights::from_each_start(n)))
