@@ -2,8 +2,8 @@
 //! executor ([`fleet`]: `ftma.Fleet`), the maneuvering task stepped one decision at a time
 //! for the Gymnasium environments ([`maneuver`]: `ftma._ftma.Maneuver`), and trained
 //! policies from ftma checkpoints ([`policy`]: `ftma.Policy`). Errors are Python exceptions
-//! naming the property, file or value ([`errors`]); a refused call changes nothing. Parallel
-//! work runs on this process's own worker threads ([`pool`]), so a forked child works too.
+//! naming the property, file or value ([`errors`]); a refused call changes nothing. A forked
+//! child runs its parallel work on worker threads of its own ([`pool`]).
 
 mod arrays;
 mod errors;
@@ -17,6 +17,7 @@ use pyo3::prelude::*;
 /// The extension module `ftma._ftma`.
 #[pymodule]
 fn _ftma(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    pool::init();
     m.add_class::<fleet::Fleet>()?;
     m.add_class::<maneuver::Maneuver>()?;
     m.add_class::<policy::Policy>()?;
