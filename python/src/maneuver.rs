@@ -52,9 +52,13 @@ pub struct Maneuver {
 /// or the file or preset `config` names (default: the embedded default preset), under the
 /// built-in defaults, then the `key=value` overrides `set`.
 fn resolve(config: Option<PathBuf>, config_toml: Option<String>, set: Vec<String>) -> Result<TrainConfig, ftma::Error> {
-    match config_toml {
-        Some(text) => TrainConfig::resolve(Some(("config_toml", &text)), &set),
-        None => Layers { file: config, params_json: None, set }.resolve(&[]),
+    // A preset named where no file is: its text, without the command line's log line
+    // saying so (an environment per worker would print one each).
+    let preset = config.as_deref().filter(|p| !p.exists()).and_then(ftma::config::presets::find);
+    match (config_toml, preset) {
+        (Some(text), _) => TrainConfig::resolve(Some(("config_toml", &text)), &set),
+        (None, Some(p)) => TrainConfig::resolve(Some((&p.label(), p.text)), &set),
+        (None, None) => Layers { file: config, params_json: None, set }.resolve(&[]),
     }
 }
 
