@@ -9,8 +9,9 @@ from typing_extensions import Self
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["Fleet", "Maneuver", "Policy", "__version__"]
+__all__ = ["Fleet", "Maneuver", "Policy", "__version__", "INSTANCE_LIMIT"]
 __version__: str
+INSTANCE_LIMIT: int
 
 @final
 class Fleet:

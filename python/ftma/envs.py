@@ -54,6 +54,8 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 from gymnasium.utils import seeding
+from gymnasium.vector.utils import batch_space
+
 try:
     from gymnasium.vector import AutoresetMode
 except ImportError:  # gymnasium 1.0: NEXT_STEP only, and no enum for it
@@ -65,14 +67,13 @@ except ImportError:  # gymnasium 1.0: NEXT_STEP only, and no enum for it
         NEXT_STEP = "NextStep"
         SAME_STEP = "SameStep"
         DISABLED = "Disabled"
-from gymnasium.vector.utils import batch_space
 
-from ._ftma import Maneuver
+from ._ftma import INSTANCE_LIMIT, Maneuver
 
 #: The registered id of `ManeuverEnv`.
 ENV_ID = "ftma/Maneuver-v0"
-#: Instance numbers (the key of an episode's model random numbers) are drawn below this.
-INSTANCE_LIMIT = 1 << 24
+# INSTANCE_LIMIT (2^24): instance numbers, the key of an episode's model random numbers, are
+# below it (the executor holds them in an f32).
 
 
 def _override(key: str, value: Any) -> str:
@@ -104,6 +105,7 @@ def _overrides(set: Mapping[str, Any] | Iterable[str] | None) -> list[str]:
 
 
 def _task(num_envs: int, config, config_toml, set, starts, action, jsbsim_root) -> Maneuver:
+    """The native task of `num_envs` environments under the classes' parameters."""
     sets = _overrides(set)
     if jsbsim_root is not None:
         sets.insert(0, _override("aircraft.jsbsim_root", os.fspath(jsbsim_root)))

@@ -22,5 +22,6 @@ fn _ftma(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<maneuver::Maneuver>()?;
     m.add_class::<policy::Policy>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("INSTANCE_LIMIT", ftma::backend::step_env::INSTANCE_LIMIT)?;
     Ok(())
 }

@@ -18,7 +18,7 @@ use ftma::task::termination::End;
 use ftma::train::returns::Scales;
 use ftma::train::setup::{start_conditions, trimmed_states, world_of};
 use numpy::{PyArray1, PyArray2};
-use pyo3::exceptions::{PyIndexError, PyValueError};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -92,27 +92,18 @@ impl Maneuver {
         }
     }
 
-    /// The restarts given as starts (`-1`: none) and instance numbers, checked.
+    /// The restarts given as starts (`-1`: none) and instance numbers (their ranges are
+    /// `StepEnv`'s to check).
     fn restarts(&self, starts: &Bound<'_, PyAny>, instances: &Bound<'_, PyAny>) -> PyResult<Vec<Option<Restart>>> {
         let n = self.n();
         let (s, k) = (integers("restart_starts", starts, n)?, integers("restart_instances", instances, n)?);
         s.iter()
             .zip(&k)
             .enumerate()
-            .map(|(i, (&s, &k))| {
-                if s < 0 {
-                    return Ok(None);
-                }
-                let start = usize::try_from(s).ok().filter(|&s| s < self.starts.len());
-                let instance = u32::try_from(k).ok().filter(|&k| k < 1 << 24);
-                match (start, instance) {
-                    (Some(start), Some(instance)) => Ok(Some(Restart { start, instance })),
-                    (None, _) => Err(PyValueError::new_err(format!(
-                        "restart_starts: start {s} of environment {i} is not in 0..{}",
-                        self.starts.len()
-                    ))),
-                    (_, None) => Err(PyValueError::new_err(format!("restart_instances: {k} of environment {i} is not in 0..2^24"))),
-                }
+            .map(|(i, (&s, &k))| match (usize::try_from(s), u32::try_from(k)) {
+                _ if s < 0 => Ok(None),
+                (Ok(start), Ok(instance)) => Ok(Some(Restart { start, instance })),
+                _ => Err(PyValueError::new_err(format!("restart_instances: {k} of environment {i} is not an instance number"))),
             })
             .collect()
     }
@@ -231,12 +222,6 @@ impl Maneuver {
     /// Puts environment `i` at start `start` (an index into `start_conditions`) with its
     /// model random numbers keyed on `instance` (0 ≤ instance < 2^24).
     fn restart(&mut self, i: usize, start: usize, instance: u32) -> PyResult<()> {
-        if i >= self.n() {
-            return Err(PyIndexError::new_err(format!("environment {i} of {}", self.n())));
-        }
-        if instance >= 1 << 24 {
-            return Err(PyValueError::new_err(format!("instance {instance} is not in 0..2^24")));
-        }
         self.env.restart(i, Restart { start, instance }).map_err(py_err)
     }
 

@@ -14,6 +14,10 @@ use crate::task::decision::{Scored, Scorer};
 use crate::task::observation::N;
 use crate::task::World;
 
+/// Instance numbers are below this: the `ftma/instance` property holds them in an f32,
+/// exactly up to 2^24.
+pub const INSTANCE_LIMIT: u32 = 1 << 24;
+
 /// Where a flight restarts: the index of its start in the world's starts, and the number its
 /// model random numbers are keyed on (the `ftma/instance` property: turbulence and sensor
 /// noise differ between instance numbers and repeat for the same one).
@@ -73,19 +77,30 @@ impl StepEnv {
     }
 
     /// Puts flight `i` at the start `r.start`, keyed on instance number `r.instance`, with its
-    /// score cleared. A start the world does not have is refused, changing nothing.
+    /// score cleared. A flight, start or instance number out of range is refused, changing
+    /// nothing.
     pub fn restart(&mut self, i: usize, r: Restart) -> Result<(), Error> {
-        let Some(state) = self.world.starts.get(r.start) else {
-            return Err(Error::invalid("start", format!("start {} of a world with {}", r.start, self.world.starts.len())));
-        };
         if i >= self.batch.n {
             return Err(Error::invalid("flight", format!("flight {i} of {}", self.batch.n)));
         }
-        self.batch.set_lane_state(i, state);
+        self.check(i, &r)?;
+        self.batch.set_lane_state(i, &self.world.starts[r.start]);
         self.batch.set(b::INSTANCE, i, r.instance as f32);
         self.scorers[i] = Scorer::start(&self.world, self.world.targets[r.start], &self.batch, i);
         self.decisions[i] = 0;
         self.start_of[i] = r.start;
+        Ok(())
+    }
+
+    /// Refuses a restart of flight `i` to a start the world does not have, or keyed on an
+    /// instance number from [`INSTANCE_LIMIT`] on.
+    fn check(&self, i: usize, r: &Restart) -> Result<(), Error> {
+        if r.start >= self.world.starts.len() {
+            return Err(Error::invalid("start", format!("flight {i}: start {} of a world with {}", r.start, self.world.starts.len())));
+        }
+        if r.instance >= INSTANCE_LIMIT {
+            return Err(Error::invalid("instance", format!("flight {i}: instance {} is not below 2^24", r.instance)));
+        }
         Ok(())
     }
 
@@ -103,15 +118,17 @@ impl StepEnv {
     /// `restarts[i]` is given, is restarted there after the frames instead (its action
     /// ignored, nothing scored). Then the batch flies one decision's frames and each flight
     /// that acted is scored (`None` for a restarted one). `actions` and `restarts` hold one
-    /// entry per flight, and every restart must name a start of the world; otherwise the
-    /// call is refused and nothing changes.
+    /// entry per flight, and every restart must be in range (as for [`StepEnv::restart`]);
+    /// otherwise the call is refused and nothing changes.
     pub fn step(&mut self, actions: &[Action], restarts: &[Option<Restart>]) -> Result<Vec<Option<Scored>>, Error> {
         let n = self.batch.n;
         if actions.len() != n || restarts.len() != n {
             return Err(Error::invalid("actions", format!("{} actions and {} restarts for {n} flights", actions.len(), restarts.len())));
         }
-        if let Some(r) = restarts.iter().flatten().find(|r| r.start >= self.world.starts.len()) {
-            return Err(Error::invalid("start", format!("start {} of a world with {}", r.start, self.world.starts.len())));
+        for (i, r) in restarts.iter().enumerate() {
+            if let Some(r) = r {
+                self.check(i, r)?;
+            }
         }
         let (dt, steps_total) = (self.world.decision_dt(), self.world.steps_per_trial());
         for i in (0..n).filter(|&i| restarts[i].is_none()) {

@@ -35,12 +35,15 @@ pub fn propulsion(l: &mut Lane, m: &Model, dt: f32, trimming: bool, steady: bool
 /// every lane's propeller); every other engine lane by lane. Each lane computes what
 /// [`propulsion`] computes, in the same order: engine by engine, then the tanks' flows.
 pub fn propulsion_chunk(x: &mut [f32], w: usize, m: &Model, dt: f32, trimming: bool, steady: bool) {
-    if trimming || !m.engines.iter().any(|e| split(e).is_some()) {
+    // The executor's chunks have at most `ops::MAX_W` (64) lanes; a wider one goes lane by lane.
+    const MAX_W: usize = 64;
+    if trimming || w > MAX_W || !m.engines.iter().any(|e| split(e).is_some()) {
         for_lanes(x, w, |l| propulsion(l, m, dt, trimming, steady));
         return;
     }
-    let mut f = vec![Vec3::ZERO; w];
-    let mut mo = vec![Vec3::ZERO; w];
+    // Per-lane sums on the stack (this runs every frame of every chunk).
+    let mut f = [Vec3::ZERO; MAX_W];
+    let mut mo = [Vec3::ZERO; MAX_W];
     let mut outs = Vec::with_capacity(w);
     for e in &m.engines {
         match split(e) {
@@ -97,38 +100,39 @@ fn finish(l: &mut Lane, m: &Model, dt: f32, f: Vec3, mo: Vec3) {
 /// every frame with a time step.
 fn engine(l: &mut Lane, m: &Model, e: &Engine, cg: Vec3, dt: f32, trimming: bool, steady: bool) -> (Vec3, Vec3) {
     let trim = dt == 0.0;
-    let (fe, me) = match (&e.kind, &e.thruster.propeller) {
-        (EngineKind::Turbine(t), None) => {
-            let thrust = turbine(l, t, &e.slots, dt, trim);
-            direct(l, e, thrust, cg)
-        }
-        (EngineKind::Rocket(r), None) => {
-            let thrust = rocket::rocket(l, r, &e.slots, dt, trim);
-            if !trim {
-                rocket::consume_propellant(l, m, e, r, dt);
+    let (fe, me) = if let Some((power, prop)) = split(e) {
+        drive_propeller(l, e, power, prop, steady, dt, cg)
+    } else {
+        match (&e.kind, &e.thruster.propeller) {
+            (EngineKind::Turbine(t), None) => {
+                let thrust = turbine(l, t, &e.slots, dt, trim);
+                direct(l, e, thrust, cg)
             }
-            return direct(l, e, thrust, cg);
+            (EngineKind::Rocket(r), None) => {
+                let thrust = rocket::rocket(l, r, &e.slots, dt, trim);
+                if !trim {
+                    rocket::consume_propellant(l, m, e, r, dt);
+                }
+                return direct(l, e, thrust, cg);
+            }
+            (EngineKind::Turbine(t), Some(prop)) => {
+                let value = turbine(l, t, &e.slots, dt, trim);
+                drive_propeller(l, e, prop_drive::Power::Turbine(value as f64), prop, steady, dt, cg)
+            }
+            // FGElectric through a direct thruster: the shaft power's ft·lbf/s become lbf.
+            (EngineKind::Electric(el), None) => {
+                let hp = el.power_watts * l.g(e.slots.throttle_pos) as f64 / prop_drive::WATTS_PER_HP;
+                l.s(el.power_hp, hp as f32);
+                let thrust = (hp * HP_TO_FTLBS) as f32;
+                l.s(e.slots.thrust, thrust * l.g(e.slots.reverser_angle).cos());
+                direct(l, e, thrust, cg)
+            }
+            (EngineKind::Piston(_) | EngineKind::Turboprop(_) | EngineKind::Bldc(_), None) => {
+                unreachable!("the loader gives a piston, turboprop or brushless DC engine a propeller")
+            }
+            (EngineKind::Rocket(_), Some(_)) => unreachable!("the loader refuses a rocket driving a propeller"),
+            (_, Some(_)) => unreachable!("split gives the power of every other engine driving a propeller"),
         }
-        (EngineKind::Turbine(t), Some(prop)) => {
-            let value = turbine(l, t, &e.slots, dt, trim);
-            drive_propeller(l, e, prop_drive::Power::Turbine(value as f64), prop, steady, dt, cg)
-        }
-        (EngineKind::Piston(p), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Piston(p), prop, steady, dt, cg),
-        (EngineKind::Turboprop(t), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Turboprop(t), prop, steady, dt, cg),
-        (EngineKind::Electric(el), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Electric(el), prop, steady, dt, cg),
-        (EngineKind::Bldc(m), Some(prop)) => drive_propeller(l, e, prop_drive::Power::Bldc(m), prop, steady, dt, cg),
-        // FGElectric through a direct thruster: the shaft power's ft·lbf/s become lbf.
-        (EngineKind::Electric(el), None) => {
-            let hp = el.power_watts * l.g(e.slots.throttle_pos) as f64 / prop_drive::WATTS_PER_HP;
-            l.s(el.power_hp, hp as f32);
-            let thrust = (hp * HP_TO_FTLBS) as f32;
-            l.s(e.slots.thrust, thrust * l.g(e.slots.reverser_angle).cos());
-            direct(l, e, thrust, cg)
-        }
-        (EngineKind::Piston(_) | EngineKind::Turboprop(_) | EngineKind::Bldc(_), None) => {
-            unreachable!("the loader gives a piston, turboprop or brushless DC engine a propeller")
-        }
-        (EngineKind::Rocket(_), Some(_)) => unreachable!("the loader refuses a rocket driving a propeller"),
     };
     // FGPropulsion::ConsumeFuel runs in every frame but a trim evaluation's (JSBSim skips it
     // under trim status), run_ic's included: there it draws nothing (dt 0) but sets the

@@ -89,6 +89,8 @@ fn a_restarted_flight_flies_as_new_and_bad_calls_change_nothing() {
     let bad = Restart { start: world.starts.len(), instance: 0 };
     assert!(env.step(&[up, up], &[Some(bad), None]).is_err());
     assert!(env.restart(0, bad).is_err());
+    let keyless = Restart { start: 0, instance: ftma::backend::step_env::INSTANCE_LIMIT };
+    assert!(env.restart(0, keyless).is_err() && env.step(&[up, up], &[None, Some(keyless)]).is_err());
     assert_eq!(env.batch().lane_state(0), before);
     assert_eq!(env.decisions(0), 5);
     // Restart flight 0 during a decision, flight 1 by a call: both fly as the fresh batch.
